@@ -1,0 +1,376 @@
+/*
+ * flipaa.h - the public interface of libflipaa, an adaptive anti-aliasing
+ * kernel for packet ray tracers.
+ *
+ * Copyright (C) 2026 the flipaa authors.
+ * SPDX-License-Identifier: AGPL-3.0-or-later
+ *
+ * ---------------------------------------------------------------------------
+ * Introduction
+ * ---------------------------------------------------------------------------
+ * libflipaa decides where a ray tracer should spend rays. It implements the
+ * scheme "primary pattern -> pair-wise gradients -> threshold -> extra
+ * samples where the gradient is high -> box filter":
+ *
+ *   1. Primary pass.  Every pixel is sampled with a sparse primary pattern
+ *      whose samples lie on pixel edges and corners and are therefore
+ *      shared with neighbouring pixels: FLIPTRI (3 samples per pixel,
+ *      1.25 unique rays per pixel) or FLIPQUAD (4 samples, 2.0 rays/pixel).
+ *      Patterns are mirrored by the pixel's *global* x/y parity, which is
+ *      what makes the sharing work.
+ *   2. Detection.  For each pixel, the gradients between every pair of its
+ *      primary samples (3 for FLIPTRI, 6 for FLIPQUAD) are measured on
+ *      display-encoded colour (clamped to [0,1] and raised to 1/gamma).
+ *   3. Threshold.  The frame's mean gradient (times a scale, never below an
+ *      absolute floor), a user value, or the previous frame's mean.
+ *   4. Refinement.  Pixels whose largest gradient exceeds the threshold get
+ *      RGSS-4 or N-rooks-16 extra samples, optionally escalated once more.
+ *   5. Reconstruction.  Equal weights over every sample of the pixel.
+ *
+ * Rays are handed to the caller four at a time, as structure-of-arrays
+ * packets with an `int valid[4]` mask (-1 active, 0 inactive), the
+ * convention of Embree's RTCRay4.
+ *
+ * ---------------------------------------------------------------------------
+ * Coordinates
+ * ---------------------------------------------------------------------------
+ * Pixel (i, j) has i = 0..width-1 left to right, j = 0..height-1 top to
+ * bottom.  Inside a pixel, (u, v) in [0,1]^2 with v pointing down.  A
+ * pattern point (u, v) of pixel (i, j) is handed to the tracer at the
+ * POV-Ray 3.7 trace coordinates
+ *
+ *      x = i - 0.5 + u,   y = j - 0.5 + v
+ *
+ * so the pixel centre is (i, j), exactly where POV-Ray traces +AM0.
+ *
+ * ---------------------------------------------------------------------------
+ * Two ways to render a frame
+ * ---------------------------------------------------------------------------
+ * FLIPAA_THRESHOLD_FRAME (the paper's frame-average threshold):
+ *
+ *      flipaa_frame_create(&cfg, width, height, &window, &frame);
+ *      for every tile, in any order, on any thread:   (pass 1)
+ *          flipaa_presample(frame, &tile, trace, user, &stats);
+ *      flipaa_frame_finish_presample(frame);          (single thread)
+ *      for every tile, in any order, on any thread:   (pass 2)
+ *          flipaa_render_tile(frame, &tile, trace, user, out, stride,
+ *                             counts, counts_stride, &stats);
+ *      flipaa_frame_destroy(frame);
+ *
+ *   Pass 1 traces every unique primary sample of the window exactly once
+ *   (each sample belongs to one pixel of the window; the tile holding that
+ *   pixel traces it) into a frame store.  The threshold is an exact integer
+ *   reduction, so its bits depend neither on tile order nor thread count.
+ *
+ * FLIPAA_THRESHOLD_FIXED and FLIPAA_THRESHOLD_PREVIOUS (one pass):
+ *
+ *      flipaa_frame_create(...);
+ *      [flipaa_frame_set_previous_mean(frame, mean_of_last_frame);]
+ *      for every tile: flipaa_render_tile(...);
+ *      flipaa_frame_mean(frame, &mean);   -- for the next frame
+ *
+ *   No frame store is allocated: each call traces the primary samples its
+ *   pixels need into per-call storage.  Samples on a tile's border are then
+ *   traced by both tiles that need them (same position, same colour), so the
+ *   image is still independent of the tiling; the extra rays are counted in
+ *   flipaa_stats.primary_rays.
+ *
+ * Tiles of one frame must not overlap; the union of all tiles must be the
+ * window.  Concurrent calls on disjoint tiles of the same frame are safe.
+ *
+ * ---------------------------------------------------------------------------
+ * Memory
+ * ---------------------------------------------------------------------------
+ * Frame mode keeps one record per unique primary sample of the window:
+ * 5 floats of colour, 4 uint16 of encoded colour and one flag byte, padded
+ * to FLIPAA_SAMPLE_BYTES (32) bytes:
+ *      FLIPTRI   1.25 samples/pixel -> 40 bytes per pixel
+ *      FLIPQUAD  2.00 samples/pixel -> 64 bytes per pixel
+ * plus one byte per pixel of refinement decisions.  flipaa_frame_bytes()
+ * returns the exact figure.  One-pass modes hold only per-tile storage,
+ * freed before flipaa_render_tile returns.
+ *
+ * ---------------------------------------------------------------------------
+ * Errors
+ * ---------------------------------------------------------------------------
+ * Every function returns a flipaa_status; flipaa_status_string() turns it
+ * into an English message.  Arguments are validated by flipaa_frame_create
+ * and at the entry of each tile call; the per-sample hot path does not
+ * check.  The values of flipaa_status are pinned and will not change.
+ */
+#ifndef FLIPAA_H
+#define FLIPAA_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define FLIPAA_VERSION_MAJOR 0
+#define FLIPAA_VERSION_MINOR 1
+#define FLIPAA_VERSION_PATCH 0
+#define FLIPAA_VERSION_STRING "0.1.0"
+
+/** Largest accepted image width or height. */
+#define FLIPAA_MAX_DIM 65536
+
+/** Bytes of frame store per unique primary sample (see "Memory"). */
+#define FLIPAA_SAMPLE_BYTES 32
+
+/** Offset `a` of the FLIPQUAD pattern: T = (a,0), R = (1,a), B = (1-a,1),
+ *  L = (0,1-a).  1/4 (the public shader's choice) keeps every sample on a
+ *  1/16 pixel lattice, which the dense-field playback needs; 1/3 would put
+ *  the rotated-grid points exactly on the pixel edges' thirds. */
+#define FLIPAA_FLIPQUAD_A 0.25
+
+/* ------------------------------------------------------------------------- */
+/* Status codes (values pinned)                                              */
+/* ------------------------------------------------------------------------- */
+typedef enum flipaa_status {
+	FLIPAA_OK              = 0,
+	FLIPAA_ERROR_NULL      = 1,  /* a required pointer argument is NULL */
+	FLIPAA_ERROR_SIZE      = 2,  /* width/height outside 1..FLIPAA_MAX_DIM */
+	FLIPAA_ERROR_RECT      = 3,  /* window/tile empty or outside the image */
+	FLIPAA_ERROR_PRESET    = 4,  /* unknown preset */
+	FLIPAA_ERROR_THRESHOLD = 5,  /* threshold, scale or floor NaN, <0 or too big */
+	FLIPAA_ERROR_GAMMA     = 6,  /* gamma not in [0.1, 10] */
+	FLIPAA_ERROR_JITTER    = 7,  /* jitter not in [0, 1] */
+	FLIPAA_ERROR_OPTION    = 8,  /* unknown enum value or flag bit */
+	FLIPAA_ERROR_NOMEM     = 9,  /* an allocation failed */
+	FLIPAA_ERROR_STATE     = 10, /* call out of order for the threshold mode */
+	FLIPAA_ERROR_ABORTED   = 11, /* the trace callback returned nonzero */
+	FLIPAA_ERROR_STRIDE    = 12, /* output stride smaller than the tile */
+	FLIPAA_ERROR_ISA       = 13  /* requested instruction set not available */
+} flipaa_status;
+
+/** English message for a status, never NULL ("unknown status" for values
+ *  outside the enum). */
+const char *flipaa_status_string(flipaa_status status);
+
+/* ------------------------------------------------------------------------- */
+/* Configuration                                                             */
+/* ------------------------------------------------------------------------- */
+typedef enum flipaa_primary {
+	FLIPAA_PRIMARY_FLIPTRI  = 0,  /* 3 samples/pixel, 1.25 rays/pixel */
+	FLIPAA_PRIMARY_FLIPQUAD = 1   /* 4 samples/pixel, 2.00 rays/pixel */
+} flipaa_primary;
+
+typedef enum flipaa_refine {
+	FLIPAA_REFINE_NONE     = 0,
+	FLIPAA_REFINE_RGSS4    = 1,   /* 4 rotated-grid samples, one packet */
+	FLIPAA_REFINE_NROOKS16 = 2    /* 16 N-rooks samples, four packets */
+} flipaa_refine;
+
+typedef enum flipaa_threshold_mode {
+	FLIPAA_THRESHOLD_FRAME    = 0, /* mean gradient of this frame (2 passes) */
+	FLIPAA_THRESHOLD_PREVIOUS = 1, /* mean gradient of the previous frame */
+	FLIPAA_THRESHOLD_FIXED    = 2  /* threshold_fixed */
+} flipaa_threshold_mode;
+
+/** How a gradient between two encoded colours a, b is measured.  Encoded
+ *  channels are in [0,1]; so are the metrics except SUM (0..3, or 0..4 with
+ *  transmit), which is POV-Ray's own |dr|+|dg|+|db|+|dt|. */
+typedef enum flipaa_metric {
+	FLIPAA_METRIC_SUM  = 0,  /* |dr|+|dg|+|db| (+|dt|) as stock POV-Ray */
+	FLIPAA_METRIC_MAX  = 1,  /* max(|dr|,|dg|,|db|(,|dt|)) */
+	FLIPAA_METRIC_LUMA = 2   /* |0.2126 dr + 0.7152 dg + 0.0722 db| (+|dt|) */
+} flipaa_metric;
+
+/** Option bits of flipaa_config.flags. */
+#define FLIPAA_FLAG_BLOCK2X2  0x1u /* refine all of an aligned 2x2 pixel block
+                                      when any of its pixels exceeds */
+#define FLIPAA_FLAG_NEIGHBOUR 0x2u /* also compare each pixel's primary
+                                      samples with the nearest unshared
+                                      samples of its 4 neighbours */
+#define FLIPAA_FLAGS_ALL      0x3u
+
+typedef enum flipaa_isa {
+	FLIPAA_ISA_AUTO   = 0, /* widest available; env FLIPAA_ISA=scalar|sse2|sse41 overrides */
+	FLIPAA_ISA_SCALAR = 1,
+	FLIPAA_ISA_SSE2   = 2,
+	FLIPAA_ISA_SSE41  = 3
+} flipaa_isa;
+
+/** Named presets.  The PAPER_* ones follow the paper as written; the
+ *  others are this project's tuned settings (see README). */
+typedef enum flipaa_preset {
+	FLIPAA_PRESET_PAPER_TRI  = 0, /* FLIPTRI + RGSS-4, frame mean x1 */
+	FLIPAA_PRESET_PAPER_QUAD = 1, /* FLIPQUAD + N-rooks-16, frame mean x1 */
+	FLIPAA_PRESET_FAST       = 2, /* tuned default */
+	FLIPAA_PRESET_HIGH       = 3  /* tuned high quality */
+} flipaa_preset;
+#define FLIPAA_PRESET_COUNT 4
+
+/** Optional allocator (zstd's customMem idea); NULL alloc = malloc/free.
+ *  Tests use it to inject allocation failures. */
+typedef struct flipaa_allocator {
+	void *(*alloc)(void *opaque, size_t size);
+	void (*free)(void *opaque, void *ptr);
+	void *opaque;
+} flipaa_allocator;
+
+typedef struct flipaa_config {
+	flipaa_primary primary;
+	flipaa_refine refine;          /* first refinement level */
+	flipaa_refine escalate;        /* second level for refined pixels whose
+	                                  samples still disagree; NONE = off */
+	flipaa_threshold_mode threshold_mode;
+	double threshold_scale;        /* FRAME/PREVIOUS: threshold = scale x mean,
+	                                  0 < scale <= 1000 */
+	double threshold_floor;        /* FRAME/PREVIOUS: never below this,
+	                                  metric units, 0 <= floor <= 4 */
+	double threshold_fixed;        /* FIXED: the threshold; PREVIOUS: used
+	                                  for the first frame; 0..4 */
+	double escalate_scale;         /* escalate when a refined pixel's sample
+	                                  range exceeds escalate_scale x threshold;
+	                                  0 < escalate_scale <= 1000 */
+	flipaa_metric metric;
+	int use_transmit;              /* nonzero: transmit takes part (POV-Ray +UA) */
+	double gamma;                  /* encoding exponent for detection, like
+	                                  POV-Ray's Antialias_Gamma; 0.1..10 */
+	double jitter;                 /* refinement jitter, share of a stratum, 0..1 */
+	unsigned flags;                /* FLIPAA_FLAG_* */
+	flipaa_isa isa;
+	flipaa_allocator allocator;
+} flipaa_config;
+
+/** Fill *cfg with a preset.  @return FLIPAA_OK, FLIPAA_ERROR_NULL or
+ *  FLIPAA_ERROR_PRESET. */
+flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset);
+
+/** Preset by name ("paper-tri", "paper-quad", "fast", "high").
+ *  @return FLIPAA_OK or FLIPAA_ERROR_PRESET. */
+flipaa_status flipaa_preset_from_name(const char *name, flipaa_preset *preset);
+const char *flipaa_preset_name(flipaa_preset preset); /* NULL if unknown */
+
+/** Check a configuration without creating a frame.  @return the status
+ *  flipaa_frame_create would give for it. */
+flipaa_status flipaa_config_check(const flipaa_config *cfg);
+
+/* ------------------------------------------------------------------------- */
+/* Rays                                                                      */
+/* ------------------------------------------------------------------------- */
+/** What a packet is for (flipaa_trace_args.kind). */
+#define FLIPAA_RAYS_PRIMARY  0u
+#define FLIPAA_RAYS_REFINE   1u
+#define FLIPAA_RAYS_ESCALATE 2u
+
+/** One packet handed to the trace callback.  Lanes are never reordered or
+ *  compacted: lane k of x/y is answered in lane k of r/g/b/f/t.  Inactive
+ *  lanes (valid[k] == 0) hold unspecified positions and must not be traced;
+ *  the caller's values in them are ignored.  Colours are linear, in the
+ *  renderer's working space; any float is accepted (non-finite ones are
+ *  handled, see flipaa_stats.nonfinite_samples). */
+typedef struct flipaa_trace_args {
+	const int *valid;      /* [4]: -1 active, 0 inactive */
+	const double *x;       /* [4]: trace coordinates, see "Coordinates" */
+	const double *y;       /* [4] */
+	float *r, *g, *b;      /* [4] each, written by the callback */
+	float *f, *t;          /* [4] filter and transmit, written by the callback */
+	unsigned kind;         /* FLIPAA_RAYS_* */
+	int active;            /* number of active lanes, 1..4 */
+	void *user;            /* the pointer given to the tile call */
+} flipaa_trace_args;
+
+/** @return 0 to go on, nonzero to abort the tile call (which then returns
+ *  FLIPAA_ERROR_ABORTED and writes no output). */
+typedef int (*flipaa_trace_fn)(const flipaa_trace_args *args);
+
+/* ------------------------------------------------------------------------- */
+/* Frames and tiles                                                          */
+/* ------------------------------------------------------------------------- */
+/** Half-open pixel rectangle [x0, x1) x [y0, y1). */
+typedef struct flipaa_rect {
+	int x0, y0, x1, y1;
+} flipaa_rect;
+
+/** Counters of one or more tile calls; add them up with flipaa_stats_add. */
+typedef struct flipaa_stats {
+	uint64_t pixels;            /* pixels resolved */
+	uint64_t primary_rays;      /* primary rays traced */
+	uint64_t refine_rays;       /* first-level extra rays */
+	uint64_t escalate_rays;     /* second-level extra rays */
+	uint64_t packets;           /* packets handed to the callback */
+	uint64_t active_lanes;      /* sum of active lanes over those packets */
+	uint64_t pixels_refined;    /* pixels that got first-level samples */
+	uint64_t pixels_escalated;  /* pixels that got second-level samples */
+	uint64_t nonfinite_samples; /* samples with a NaN/Inf channel */
+} flipaa_stats;
+
+void flipaa_stats_add(flipaa_stats *sum, const flipaa_stats *add);
+
+typedef struct flipaa_frame flipaa_frame;
+
+/** Create a frame of width x height pixels rendering `window` (NULL = the
+ *  whole image).  Validates cfg and sizes.  @return FLIPAA_OK and *out, or
+ *  an error and *out = NULL. */
+flipaa_status flipaa_frame_create(const flipaa_config *cfg, int width, int height,
+                                  const flipaa_rect *window, flipaa_frame **out);
+
+/** Free a frame (NULL is accepted). */
+void flipaa_frame_destroy(flipaa_frame *frame);
+
+/** Bytes the frame holds (frame store + decisions + bookkeeping). */
+size_t flipaa_frame_bytes(const flipaa_frame *frame);
+
+/** The ISA the frame's kernels run on (never FLIPAA_ISA_AUTO). */
+flipaa_isa flipaa_frame_isa(const flipaa_frame *frame);
+
+/** Pass 1 of FRAME mode: trace the primary samples owned by the tile's
+ *  pixels into the frame store.  @return FLIPAA_ERROR_STATE in other modes
+ *  or after flipaa_frame_finish_presample. */
+flipaa_status flipaa_presample(flipaa_frame *frame, const flipaa_rect *tile,
+                               flipaa_trace_fn trace, void *user,
+                               flipaa_stats *stats);
+
+/** End of pass 1 (call once, from one thread, when every tile of the window
+ *  has been presampled): computes the threshold.  @return
+ *  FLIPAA_ERROR_STATE if not in FRAME mode or called twice. */
+flipaa_status flipaa_frame_finish_presample(flipaa_frame *frame);
+
+/** Detect, refine and resolve one tile.  Writes 5 floats (r, g, b, f, t)
+ *  per pixel to out: pixel (i, j) of the tile at
+ *  out[(j - tile->y0) * out_stride + (i - tile->x0) * 5], out_stride in
+ *  floats >= 5 * tile width.  If counts is not NULL, also writes the number
+ *  of samples averaged into each pixel (1..255) at
+ *  counts[(j - y0) * counts_stride + (i - x0)].  stats may be NULL. */
+flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
+                                 flipaa_trace_fn trace, void *user,
+                                 float *out, size_t out_stride,
+                                 uint8_t *counts, size_t counts_stride,
+                                 flipaa_stats *stats);
+
+/** The threshold the frame's decisions use, in metric units.  @return
+ *  FLIPAA_ERROR_STATE in FRAME mode before flipaa_frame_finish_presample. */
+flipaa_status flipaa_frame_threshold(const flipaa_frame *frame, double *threshold);
+
+/** PREVIOUS mode: the mean gradient of the previous frame (from
+ *  flipaa_frame_mean).  Call before the first tile. */
+flipaa_status flipaa_frame_set_previous_mean(flipaa_frame *frame, double mean);
+
+/** Mean pair-wise gradient over every pixel resolved or presampled so far,
+ *  in metric units; bit-identical for any tiling and thread count.
+ *  @return FLIPAA_ERROR_STATE if no pixel has been measured yet. */
+flipaa_status flipaa_frame_mean(const flipaa_frame *frame, double *mean);
+
+/* ------------------------------------------------------------------------- */
+/* Patterns (for tests, tools and documentation)                             */
+/* ------------------------------------------------------------------------- */
+/** The (u, v) points of a pixel's primary pattern, mirrored for its global
+ *  parity.  @return the number of points (3 or 4), 0 for a bad primary. */
+int flipaa_primary_points(flipaa_primary primary, int i, int j, double u[4], double v[4]);
+
+/** The unjittered (u, v) points of a refinement pattern for pixel (i, j),
+ *  mirrored like the primary pattern.  @return 0, 4 or 16. */
+int flipaa_refine_points(flipaa_refine refine, int i, int j, double u[16], double v[16]);
+
+/** Number of unique primary samples the pixels of `window` need. */
+uint64_t flipaa_unique_primary_samples(flipaa_primary primary, const flipaa_rect *window);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FLIPAA_H */
