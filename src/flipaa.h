@@ -21,8 +21,9 @@
  *   2. Detection.  For each pixel, the gradients between every pair of its
  *      primary samples (3 for FLIPTRI, 6 for FLIPQUAD) are measured on
  *      display-encoded colour (clamped to [0,1] and raised to 1/gamma).
- *   3. Threshold.  The frame's mean gradient (times a scale, never below an
- *      absolute floor), a user value, or the previous frame's mean.
+ *   3. Threshold.  The frame's mean gradient times a scale, clamped to
+ *      [floor, cap] (cap wins if floor > cap); a fixed user value; or the
+ *      previous frame's mean, clamped the same way.
  *   4. Refinement.  Pixels whose largest gradient exceeds the threshold get
  *      RGSS-4 or N-rooks-16 extra samples, optionally escalated once more.
  *   5. Reconstruction.  Equal weights over every sample of the pixel.
@@ -221,6 +222,9 @@ typedef struct flipaa_config {
 	                                  0 < scale <= 1000 */
 	double threshold_floor;        /* FRAME/PREVIOUS: never below this,
 	                                  metric units, 0 <= floor <= 4 */
+	double threshold_cap;          /* FRAME/PREVIOUS: never above this, metric
+	                                  units, 0..4: a gradient above the cap is
+	                                  always refined (POV-Ray's +A maps here) */
 	double threshold_fixed;        /* FIXED: the threshold; PREVIOUS: used
 	                                  for the first frame; 0..4 */
 	double escalate_scale;         /* escalate when a refined pixel's sample

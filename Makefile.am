@@ -1,0 +1,29 @@
+# Top-level Makefile.am.  Each part of the project keeps its rules in a
+# fragment beside its files; this file only sets up the shared variables.
+ACLOCAL_AMFLAGS = -I m4
+
+lib_LTLIBRARIES =
+noinst_LTLIBRARIES =
+bin_PROGRAMS =
+noinst_PROGRAMS =
+check_PROGRAMS =
+dist_check_SCRIPTS =
+TESTS =
+XFAIL_TESTS =
+EXTRA_DIST = README LICENSE
+CLEANFILES =
+PHONY_TARGETS =
+
+# make check: exit 0 pass, 77 skip, 99 hard error (automake parallel driver)
+TESTS_ENVIRONMENT = \
+	top_srcdir='$(top_srcdir)' top_builddir='$(top_builddir)' srcdir='$(srcdir)' \
+	PYTHON3='$(PYTHON3)' POVRAY_STOCK='$(POVRAY_STOCK)'
+
+include $(srcdir)/src/local.am
+include $(srcdir)/tests/unit.am
+include $(srcdir)/tests/harness.am
+include $(srcdir)/tests/fuzz.am
+include $(srcdir)/patches/povray.am
+include $(srcdir)/povray-scenes/corpus.am
+
+.PHONY: $(PHONY_TARGETS)
