@@ -1,0 +1,409 @@
+"""Shared code of flipaa's speed-against-error harness.
+
+Renders scenes of povray-scenes/manifest with a given povray binary, keeps
+cached references, computes error with OpenImageIO and cost from POV-Ray's
+own statistics.  Used by corpus-report, showcase and the make-check gates.
+"""
+
+import hashlib
+import json
+import math
+import os
+import re
+import shlex
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+
+
+def ensure_oiio():
+    """Import OpenImageIO; if this interpreter lacks it (e.g. a pyenv or venv
+    python3 comes first on PATH), re-execute the script with Debian's."""
+    try:
+        import OpenImageIO  # noqa: F401
+        return
+    except ImportError:
+        pass
+    system_py = "/usr/bin/python3"
+    if (os.path.realpath(sys.executable) != os.path.realpath(system_py)
+            and os.path.exists(system_py)
+            and not os.environ.get("FLIPAA_REEXEC")):
+        os.environ["FLIPAA_REEXEC"] = "1"
+        os.execv(system_py, [system_py] + sys.argv)
+    sys.stderr.write("error: python module OpenImageIO not found "
+                     "(Debian package python3-openimageio)\n")
+    sys.exit(99)
+
+
+ensure_oiio()
+import OpenImageIO as oiio  # noqa: E402
+from OpenImageIO import ImageBufAlgo  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+TOP_SRCDIR = os.path.abspath(os.environ.get("top_srcdir") or os.path.join(HERE, "..", ".."))
+SCENES_DIR = os.path.join(TOP_SRCDIR, "povray-scenes")
+MANIFEST = os.path.join(SCENES_DIR, "manifest")
+EXAMPLES_DIR = os.environ.get("POVRAY_EXAMPLES", "/usr/share/povray-3.7/scenes")
+INCLUDE_DIR = os.environ.get("POVRAY_INCLUDE", "/usr/share/povray-3.7/include")
+STOCK_POVRAY = os.environ.get("POVRAY_STOCK") or "/usr/bin/povray"
+
+# Settings of every render (after the scene's own manifest options):
+# fixed clock/frame, no display, no pause, no stray ini (see run_povray).
+COMMON_ARGS = ["-D", "-P", "+K0"]
+# The reference: every pixel supersampled on an 8x8 grid + centre, no jitter.
+REF_ARGS = ["+A0.0", "+AM1", "+R8", "-J"]
+# Convergence check of the reference.
+CONV_ARGS = ["+A0.0", "+AM1", "+R6", "-J"]
+# Bump when the way references are made changes (invalidates the cache).
+REF_FORMAT = "1"
+
+
+def default_povray():
+    return os.environ.get("POVRAY") or STOCK_POVRAY
+
+
+def cache_dir():
+    base = os.environ.get("FLIPAA_CACHE") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"),
+        "flipaa", "refs")
+    os.makedirs(base, exist_ok=True)
+    return base
+
+
+def log(msg):
+    sys.stderr.write(msg + "\n")
+    sys.stderr.flush()
+
+
+# ---------------------------------------------------------------- manifest
+
+class Scene:
+    def __init__(self, name, path, options, tags):
+        self.name = name
+        self.path = path
+        self.options = options
+        self.tags = tags
+
+    def __repr__(self):
+        return "Scene(%s)" % self.name
+
+
+def expand(text):
+    return (text.replace("{examples}", EXAMPLES_DIR)
+                .replace("{scenes}", SCENES_DIR)
+                .replace("{include}", INCLUDE_DIR))
+
+
+def read_manifest(path=MANIFEST):
+    """Parse the manifest (format in povray-scenes/README)."""
+    scenes = []
+    seen = set()
+    with open(path, encoding="utf-8") as f:
+        for lineno, raw in enumerate(f, 1):
+            line = raw.rstrip("\n")
+            if not line.strip() or line.lstrip().startswith("#"):
+                continue
+            cols = line.split("\t")
+            if len(cols) != 4:
+                raise ValueError("%s:%d: expected 4 tab-separated columns, got %d"
+                                 % (path, lineno, len(cols)))
+            name, scene, opts, tags = (c.strip() for c in cols)
+            if name in seen:
+                raise ValueError("%s:%d: duplicate scene name %s" % (path, lineno, name))
+            seen.add(name)
+            scene = expand(scene)
+            if not os.path.isabs(scene):
+                scene = os.path.join(os.path.dirname(os.path.abspath(path)), scene)
+            options = [] if opts == "-" else [expand(o) for o in shlex.split(opts)]
+            taglist = [] if tags == "-" else [t for t in tags.split(",") if t]
+            scenes.append(Scene(name, scene, options, taglist))
+    return scenes
+
+
+def select_scenes(scenes, names=None, tags=None, exclude_tags=None):
+    out = []
+    for s in scenes:
+        if names and s.name not in names:
+            continue
+        if tags and not (set(tags) & set(s.tags)):
+            continue
+        if exclude_tags and (set(exclude_tags) & set(s.tags)):
+            continue
+        out.append(s)
+    if names:
+        missing = set(names) - {s.name for s in out}
+        if missing:
+            raise ValueError("unknown scene(s): %s" % ", ".join(sorted(missing)))
+    return out
+
+
+# ---------------------------------------------------------------- povray
+
+_INCLUDE_RE = re.compile(r'#\s*include\s+"([^"]+)"')
+
+
+def scene_files(scene):
+    """The scene file and every file it #includes by a literal name that can
+    be found in its search path (scene dir, +L dirs, standard includes)."""
+    search = [os.path.dirname(scene.path)]
+    search += [o[2:] for o in scene.options if o[:2] in ("+L", "-L")]
+    search.append(INCLUDE_DIR)
+    found, todo = [], [scene.path]
+    while todo:
+        p = todo.pop()
+        if p in found:
+            continue
+        found.append(p)
+        try:
+            with open(p, "rb") as f:
+                text = f.read().decode("latin-1")
+        except OSError:
+            continue
+        for inc in _INCLUDE_RE.findall(text):
+            for d in [os.path.dirname(p)] + search:
+                cand = os.path.join(d, inc)
+                if os.path.isfile(cand):
+                    todo.append(os.path.abspath(cand))
+                    break
+    return found
+
+
+_version_cache = {}
+
+
+def povray_version(povray):
+    if povray not in _version_cache:
+        try:
+            r = subprocess.run([povray, "--version"], capture_output=True, text=True,
+                               timeout=60, env=_povray_env(tempfile.gettempdir()))
+        except OSError as e:
+            raise RuntimeError("cannot run %s: %s" % (povray, e))
+        lines = [l for l in (r.stdout + r.stderr).splitlines()
+                 if "configuration file" not in l and l.strip()]
+        _version_cache[povray] = "\n".join(lines)
+    return _version_cache[povray]
+
+
+def _povray_env(cwd):
+    env = dict(os.environ)
+    ini = os.path.join(cwd, "flipaa-empty.ini")
+    if not os.path.exists(ini):
+        with open(ini, "w") as f:
+            f.write("; empty: keeps povray from reading a stray povray.ini\n")
+    env["POVINI"] = ini
+    env.pop("DISPLAY", None)
+    return env
+
+
+_TIME_RE = re.compile(r"^\s*(\w[\w ]*?) Time:\s+(\d+) hours\s+(\d+) minutes\s+(\d+) seconds"
+                      r"\s+\(([\d.]+) seconds\)\s*\n\s*using (\d+) thread\(s\) with ([\d.]+)"
+                      r" CPU-seconds total", re.M)
+_PIX_RE = re.compile(r"^Pixels:\s+(\d+)\s+Samples:\s+(\d+)\s+Smpls/Pxl:\s+([\d.]+)", re.M)
+_METHOD_RE = re.compile(r"Antialiasing\.+On\s+\(Method (\d+)")
+_AAOFF_RE = re.compile(r"Antialiasing\.+Off")
+
+
+def parse_stats(text):
+    """Parse POV-Ray 3.7's end-of-render statistics (stderr).
+
+    Returns pixels, samples, the method POV-Ray reports using, and per phase
+    (Parse, Trace, ...) the wall seconds and CPU seconds, where printed."""
+    st = {"pixels": None, "samples": None, "method": None, "times": {}}
+    m = _PIX_RE.search(text)
+    if m:
+        st["pixels"] = int(m.group(1))
+        st["samples"] = int(m.group(2))
+    m = _METHOD_RE.search(text)
+    if m:
+        st["method"] = int(m.group(1))
+    elif _AAOFF_RE.search(text):
+        st["method"] = -1
+    for m in _TIME_RE.finditer(text):
+        st["times"][m.group(1).strip()] = {"wall": float(m.group(5)),
+                                           "threads": int(m.group(6)),
+                                           "cpu": float(m.group(7))}
+    return st
+
+
+class RenderError(RuntimeError):
+    pass
+
+
+def run_povray(povray, scene, args, width, height, out, threads=2, depth=8, timeout=3600):
+    """Render scene to out (PNG) and return the parsed statistics."""
+    out = os.path.abspath(out)
+    os.makedirs(os.path.dirname(out), exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix="flipaa-render-") as cwd:
+        cmd = [povray, "+I" + scene.path, "+L" + INCLUDE_DIR] + scene.options + COMMON_ARGS
+        cmd += ["+W%d" % width, "+H%d" % height, "+WT%d" % threads,
+                "+FN%s" % ("16" if depth == 16 else ""), "+O" + out] + list(args)
+        r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True,
+                           timeout=timeout, env=_povray_env(cwd))
+        text = r.stdout + r.stderr
+        if r.returncode != 0 or not os.path.exists(out):
+            tail = "\n".join(text.splitlines()[-15:])
+            raise RenderError("povray failed (rc %d): %s\n%s" % (r.returncode, " ".join(cmd), tail))
+    st = parse_stats(text)
+    st["cmd"] = cmd
+    st["width"], st["height"] = width, height
+    if st["pixels"] is not None:
+        st["rays_per_pixel"] = (st["pixels"] + st["samples"]) / float(width * height)
+    else:
+        st["rays_per_pixel"] = None
+    tr = st["times"].get("Trace")
+    st["trace_cpu"] = tr["cpu"] if tr else None
+    st["trace_wall"] = tr["wall"] if tr else None
+    return st
+
+
+_am4_cache = {}
+
+
+def am4_supported(povray):
+    """True if povray really runs +AM4.  Stock 3.7.0.10 silently clips the
+    method to 2, so render a tiny frame with +AM4 and read the method POV-Ray
+    reports.  FLIPAA_AM4=0/1 overrides the probe."""
+    force = os.environ.get("FLIPAA_AM4")
+    if force in ("0", "1"):
+        return force == "1"
+    if povray not in _am4_cache:
+        flat = Scene("probe", os.path.join(SCENES_DIR, "own", "flat.pov"), [], [])
+        with tempfile.TemporaryDirectory(prefix="flipaa-probe-") as d:
+            try:
+                st = run_povray(povray, flat, ["+A0.3", "+AM4"], 16, 16,
+                                os.path.join(d, "probe.png"), threads=1)
+                _am4_cache[povray] = (st["method"] == 4)
+            except (RenderError, OSError, subprocess.SubprocessError):
+                _am4_cache[povray] = False
+    return _am4_cache[povray]
+
+
+# ---------------------------------------------------------------- images
+
+def read_image(path):
+    buf = oiio.ImageBuf(path)
+    if buf.has_error:
+        raise RuntimeError("cannot read %s: %s" % (path, buf.geterror()))
+    return buf
+
+
+def thresholds(depth):
+    """'Off by more than k/255' on integer data: half a quantum of the file
+    depth above k/255, so an exact k-level difference does not count."""
+    q = 0.5 / (255.0 if depth == 8 else 65535.0)
+    return 2.0 / 255 + q, 8.0 / 255 + q
+
+
+def compare(img_path, ref_path, depth=8):
+    """Error of an image against its reference, all channels (RGB or RGBA),
+    computed by OpenImageIO.  share_gt2/share_gt8: fraction of pixels whose
+    largest channel error exceeds 2/255 and 8/255."""
+    a, b = read_image(img_path), read_image(ref_path)
+    if (a.spec().width, a.spec().height, a.spec().nchannels) != \
+            (b.spec().width, b.spec().height, b.spec().nchannels):
+        raise RuntimeError("image shapes differ: %s %s" % (img_path, ref_path))
+    t2, t8 = thresholds(depth)
+    r = ImageBufAlgo.compare(a, b, t8, t2)
+    # (r.error only flags that some pixel exceeded failthresh)
+    if a.has_error or b.has_error:
+        raise RuntimeError("OIIO compare failed: %s %s" % (a.geterror(), b.geterror()))
+    npix = float(a.spec().width * a.spec().height)
+    psnr = r.PSNR if r.rms_error > 0 else math.inf
+    return {"rmse": r.rms_error, "psnr": psnr, "max_error": r.maxerror,
+            "mean_error": r.meanerror,
+            "share_gt2": r.nwarn / npix, "share_gt8": r.nfail / npix}
+
+
+def images_identical(a_path, b_path):
+    """Decoded pixels equal (PNG files carry timestamps; never compare bytes)."""
+    a, b = read_image(a_path), read_image(b_path)
+    if (a.spec().width, a.spec().height, a.spec().nchannels) != \
+            (b.spec().width, b.spec().height, b.spec().nchannels):
+        return False
+    r = ImageBufAlgo.compare(a, b, 0.0, 0.0)
+    return r.nwarn == 0 and r.nfail == 0 and r.maxerror == 0.0
+
+
+def oiiotool(*args):
+    cmd = ["oiiotool"] + [str(a) for a in args]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError("oiiotool failed: %s\n%s" % (" ".join(cmd), r.stderr))
+
+
+ERRMAP_GAIN = 8
+
+
+def error_map(img_path, ref_path, out_path, gain=ERRMAP_GAIN):
+    """Grey error map: largest channel of |img - ref|, times gain."""
+    oiiotool(img_path, ref_path, "--absdiff", "--maxchan", "--mulc", gain,
+             "-d", "uint8", "-o", out_path)
+
+
+# ---------------------------------------------------------------- references
+
+def ref_key(povray, scene, width, height, args, depth):
+    h = hashlib.sha256()
+    h.update(("flipaa-ref %s\n" % REF_FORMAT).encode())
+    for p in scene_files(scene):
+        h.update(os.path.relpath(p, os.path.dirname(scene.path)).encode() + b"\0")
+        try:
+            with open(p, "rb") as f:
+                h.update(hashlib.sha256(f.read()).digest())
+        except OSError:
+            h.update(b"missing")
+    h.update(json.dumps([scene.options, COMMON_ARGS, list(args), width, height, depth]).encode())
+    h.update(povray_version(povray).encode())
+    return h.hexdigest()[:24]
+
+
+def reference(povray, scene, width, height, depth=8, threads=2, convergence=True,
+              refresh=False):
+    """Path of the cached reference image of scene at width x height, and its
+    info (rays/px, convergence PSNR of +R6 against +R8 when computed)."""
+    key = ref_key(povray, scene, width, height, REF_ARGS, depth)
+    d = os.path.join(cache_dir(), "%s-%dx%d-%s" % (scene.name, width, height, key))
+    img = os.path.join(d, "ref.png")
+    info_path = os.path.join(d, "info.json")
+    info = {}
+    if not refresh and os.path.exists(img) and os.path.exists(info_path):
+        with open(info_path) as f:
+            info = json.load(f)
+    else:
+        os.makedirs(d, exist_ok=True)
+        log("  reference %s %dx%d (%s)" % (scene.name, width, height, " ".join(REF_ARGS)))
+        st = run_povray(povray, scene, REF_ARGS, width, height, img + ".tmp.png",
+                        threads=threads, depth=depth)
+        os.replace(img + ".tmp.png", img)
+        info = {"scene": scene.name, "width": width, "height": height,
+                "args": REF_ARGS, "rays_per_pixel": st["rays_per_pixel"],
+                "trace_cpu": st["trace_cpu"], "povray": povray_version(povray)}
+        with open(info_path, "w") as f:
+            json.dump(info, f, indent=1)
+    if convergence and "conv_psnr" not in info:
+        log("  convergence %s %dx%d (%s)" % (scene.name, width, height, " ".join(CONV_ARGS)))
+        conv = os.path.join(d, "conv-r6.png")
+        run_povray(povray, scene, CONV_ARGS, width, height, conv, threads=threads, depth=depth)
+        c = compare(conv, img, depth)
+        info["conv_psnr"] = c["psnr"]
+        info["conv_rmse"] = c["rmse"]
+        with open(info_path, "w") as f:
+            json.dump(info, f, indent=1)
+    return img, info
+
+
+# ---------------------------------------------------------------- misc
+
+def median(values):
+    vals = [v for v in values if v is not None and not (isinstance(v, float) and math.isnan(v))]
+    return statistics.median(vals) if vals else None
+
+
+def fmt(v, spec):
+    if v is None:
+        return "-"
+    if isinstance(v, float) and math.isinf(v):
+        return "inf"
+    return format(v, spec)
