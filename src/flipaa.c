@@ -1,0 +1,948 @@
+/*
+ * flipaa.c - configuration, frames, the two passes and tile rendering.
+ *
+ * Copyright (C) 2026 the flipaa authors.
+ * SPDX-License-Identifier: AGPL-3.0-or-later
+ */
+#include "flipaa_impl.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ------------------------------------------------------------------------- */
+/* Status strings                                                            */
+/* ------------------------------------------------------------------------- */
+const char *flipaa_status_string(flipaa_status status)
+{
+	switch (status) {
+	case FLIPAA_OK:              return "no error";
+	case FLIPAA_ERROR_NULL:      return "a required pointer argument is NULL";
+	case FLIPAA_ERROR_SIZE:      return "image width and height must be 1..65536";
+	case FLIPAA_ERROR_RECT:      return "rectangle is empty or not inside the image/window";
+	case FLIPAA_ERROR_PRESET:    return "unknown preset (valid: paper-tri, paper-quad, fast, high)";
+	case FLIPAA_ERROR_THRESHOLD: return "threshold settings out of range (threshold, floor, cap 0..4; scales >0..1000; no NaN)";
+	case FLIPAA_ERROR_GAMMA:     return "gamma must be 0.1..10";
+	case FLIPAA_ERROR_JITTER:    return "jitter must be 0..1";
+	case FLIPAA_ERROR_OPTION:    return "unknown pattern, refinement, metric, mode, flag or allocator combination";
+	case FLIPAA_ERROR_NOMEM:     return "out of memory";
+	case FLIPAA_ERROR_STATE:     return "call out of order for the frame's threshold mode";
+	case FLIPAA_ERROR_ABORTED:   return "aborted by the trace callback";
+	case FLIPAA_ERROR_STRIDE:    return "output stride smaller than the tile";
+	case FLIPAA_ERROR_ISA:       return "requested instruction set is not available";
+	}
+	return "unknown status";
+}
+
+/* ------------------------------------------------------------------------- */
+/* Presets and configuration                                                 */
+/* ------------------------------------------------------------------------- */
+static const char *const preset_names[FLIPAA_PRESET_COUNT] = {
+	"paper-tri", "paper-quad", "fast", "high"
+};
+
+const char *flipaa_preset_name(flipaa_preset preset)
+{
+	if ((unsigned)preset >= FLIPAA_PRESET_COUNT)
+		return NULL;
+	return preset_names[preset];
+}
+
+flipaa_status flipaa_preset_from_name(const char *name, flipaa_preset *preset)
+{
+	int p;
+	if (!name || !preset)
+		return FLIPAA_ERROR_NULL;
+	for (p = 0; p < FLIPAA_PRESET_COUNT; p++) {
+		if (strcmp(name, preset_names[p]) == 0) {
+			*preset = (flipaa_preset)p;
+			return FLIPAA_OK;
+		}
+	}
+	return FLIPAA_ERROR_PRESET;
+}
+
+flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
+{
+	if (!cfg)
+		return FLIPAA_ERROR_NULL;
+	if ((unsigned)preset >= FLIPAA_PRESET_COUNT)
+		return FLIPAA_ERROR_PRESET;
+	memset(cfg, 0, sizeof *cfg);
+	/* common: the paper's frame-mean threshold on POV-Ray's own distance
+	 * (sum of channels) with POV-Ray's default Antialias_Gamma */
+	cfg->threshold_mode = FLIPAA_THRESHOLD_FRAME;
+	cfg->threshold_scale = 1.0;
+	cfg->threshold_floor = 0.0;
+	cfg->threshold_cap = 4.0;
+	cfg->threshold_fixed = 0.3;
+	cfg->escalate_scale = 1.0;
+	cfg->metric = FLIPAA_METRIC_SUM;
+	cfg->use_transmit = 0;
+	cfg->gamma = 2.5;
+	cfg->jitter = 0.0;
+	cfg->flags = 0;
+	cfg->isa = FLIPAA_ISA_AUTO;
+	switch (preset) {
+	case FLIPAA_PRESET_PAPER_TRI:
+		cfg->primary = FLIPAA_PRIMARY_FLIPTRI;
+		cfg->refine = FLIPAA_REFINE_RGSS4;
+		cfg->escalate = FLIPAA_REFINE_NONE;
+		break;
+	case FLIPAA_PRESET_PAPER_QUAD:
+		cfg->primary = FLIPAA_PRIMARY_FLIPQUAD;
+		cfg->refine = FLIPAA_REFINE_NROOKS16;
+		cfg->escalate = FLIPAA_REFINE_NONE;
+		break;
+	case FLIPAA_PRESET_FAST:
+		/* DESIGN.md section 5: per-2x2-block decisions and escalation
+		 * where the refined pixel still disagrees; a visible floor keeps
+		 * flat frames from refining float noise. */
+		cfg->primary = FLIPAA_PRIMARY_FLIPTRI;
+		cfg->refine = FLIPAA_REFINE_RGSS4;
+		cfg->escalate = FLIPAA_REFINE_NROOKS16;
+		cfg->escalate_scale = 1.0;
+		cfg->threshold_floor = 3.0 * 2.0 / 255.0;
+		cfg->flags = FLIPAA_FLAG_BLOCK2X2;
+		break;
+	case FLIPAA_PRESET_HIGH:
+		cfg->primary = FLIPAA_PRIMARY_FLIPQUAD;
+		cfg->refine = FLIPAA_REFINE_NROOKS16;
+		cfg->escalate = FLIPAA_REFINE_RGSS4;
+		cfg->threshold_scale = 0.5;
+		cfg->threshold_floor = 3.0 * 1.0 / 255.0;
+		cfg->flags = FLIPAA_FLAG_BLOCK2X2;
+		break;
+	}
+	return FLIPAA_OK;
+}
+
+static int in_range(double v, double lo, double hi)
+{
+	return v >= lo && v <= hi; /* false for NaN */
+}
+
+flipaa_status flipaa_config_check(const flipaa_config *cfg)
+{
+	if (!cfg)
+		return FLIPAA_ERROR_NULL;
+	if ((unsigned)cfg->primary > FLIPAA_PRIMARY_FLIPQUAD ||
+	    (unsigned)cfg->refine > FLIPAA_REFINE_NROOKS16 ||
+	    (unsigned)cfg->escalate > FLIPAA_REFINE_NROOKS16 ||
+	    (unsigned)cfg->threshold_mode > FLIPAA_THRESHOLD_FIXED ||
+	    (unsigned)cfg->metric > FLIPAA_METRIC_LUMA ||
+	    (unsigned)cfg->isa > FLIPAA_ISA_SSE41 ||
+	    (cfg->flags & ~FLIPAA_FLAGS_ALL) != 0)
+		return FLIPAA_ERROR_OPTION;
+	/* escalation needs a first level and a different pattern */
+	if (cfg->escalate != FLIPAA_REFINE_NONE &&
+	    (cfg->refine == FLIPAA_REFINE_NONE || cfg->escalate == cfg->refine))
+		return FLIPAA_ERROR_OPTION;
+	if ((cfg->allocator.alloc == NULL) != (cfg->allocator.free == NULL))
+		return FLIPAA_ERROR_OPTION;
+	if (!(cfg->threshold_scale > 0.0 && cfg->threshold_scale <= 1000.0) ||
+	    !(cfg->escalate_scale > 0.0 && cfg->escalate_scale <= 1000.0) ||
+	    !in_range(cfg->threshold_floor, 0.0, 4.0) ||
+	    !in_range(cfg->threshold_cap, 0.0, 4.0) ||
+	    !in_range(cfg->threshold_fixed, 0.0, 4.0))
+		return FLIPAA_ERROR_THRESHOLD;
+	if (!in_range(cfg->gamma, 0.1, 10.0))
+		return FLIPAA_ERROR_GAMMA;
+	if (!in_range(cfg->jitter, 0.0, 1.0))
+		return FLIPAA_ERROR_JITTER;
+	return FLIPAA_OK;
+}
+
+void flipaa_stats_add(flipaa_stats *sum, const flipaa_stats *add)
+{
+	if (!sum || !add)
+		return;
+	sum->pixels += add->pixels;
+	sum->primary_rays += add->primary_rays;
+	sum->refine_rays += add->refine_rays;
+	sum->escalate_rays += add->escalate_rays;
+	sum->packets += add->packets;
+	sum->active_lanes += add->active_lanes;
+	sum->pixels_refined += add->pixels_refined;
+	sum->pixels_escalated += add->pixels_escalated;
+	sum->nonfinite_samples += add->nonfinite_samples;
+}
+
+/* ------------------------------------------------------------------------- */
+/* Memory                                                                    */
+/* ------------------------------------------------------------------------- */
+void *fa_alloc(const flipaa_config *cfg, size_t size)
+{
+	if (size == 0)
+		size = 1;
+	if (cfg->allocator.alloc)
+		return cfg->allocator.alloc(cfg->allocator.opaque, size);
+	return malloc(size);
+}
+
+void fa_free(const flipaa_config *cfg, void *p)
+{
+	if (!p)
+		return;
+	if (cfg->allocator.free)
+		cfg->allocator.free(cfg->allocator.opaque, p);
+	else
+		free(p);
+}
+
+/* size_t multiplication that reports overflow instead of wrapping */
+static int mul_size(size_t a, size_t b, size_t *out)
+{
+	if (a != 0 && b > SIZE_MAX / a)
+		return 0;
+	*out = a * b;
+	return 1;
+}
+
+/* ------------------------------------------------------------------------- */
+/* Frames                                                                    */
+/* ------------------------------------------------------------------------- */
+static int rect_valid(const flipaa_rect *r)
+{
+	return r->x0 < r->x1 && r->y0 < r->y1;
+}
+
+static int rect_inside(const flipaa_rect *r, const flipaa_rect *outer)
+{
+	return r->x0 >= outer->x0 && r->y0 >= outer->y0 && r->x1 <= outer->x1 && r->y1 <= outer->y1;
+}
+
+static double clamp_threshold(const flipaa_frame *f, double t)
+{
+	if (t < f->cfg.threshold_floor)
+		t = f->cfg.threshold_floor;
+	if (t > f->cfg.threshold_cap)
+		t = f->cfg.threshold_cap;
+	return t;
+}
+
+/* Fix the threshold (metric units) and its integer forms.  The integer
+ * threshold is rounded to the nearest unit: a gradient exactly equal to the
+ * threshold is not refined ("exceeds" is strict). */
+static void set_threshold(flipaa_frame *f, double t)
+{
+	double te;
+	f->threshold = t;
+	f->ti = (uint64_t)floor(t * f->unit + 0.5);
+	te = t * f->cfg.escalate_scale;
+	if (te > 4.0)
+		te = 4.0;
+	f->te = (uint64_t)floor(te * f->unit + 0.5);
+	f->threshold_known = 1;
+}
+
+flipaa_status flipaa_frame_create(const flipaa_config *cfg, int width, int height,
+                                  const flipaa_rect *window, flipaa_frame **out)
+{
+	flipaa_status st;
+	flipaa_frame *f;
+	flipaa_rect whole;
+	const fa_kernels *k;
+	if (!out)
+		return FLIPAA_ERROR_NULL;
+	*out = NULL;
+	st = flipaa_config_check(cfg);
+	if (st != FLIPAA_OK)
+		return st;
+	if (width < 1 || height < 1 || width > FLIPAA_MAX_DIM || height > FLIPAA_MAX_DIM)
+		return FLIPAA_ERROR_SIZE;
+	whole.x0 = 0; whole.y0 = 0; whole.x1 = width; whole.y1 = height;
+	if (window && (!rect_valid(window) || !rect_inside(window, &whole)))
+		return FLIPAA_ERROR_RECT;
+	k = fa_select_kernels(cfg->isa);
+	if (!k)
+		return FLIPAA_ERROR_ISA;
+
+	f = (flipaa_frame *)fa_alloc(cfg, sizeof *f);
+	if (!f)
+		return FLIPAA_ERROR_NOMEM;
+	memset(f, 0, sizeof *f);
+	f->cfg = *cfg;
+	f->width = width;
+	f->height = height;
+	f->win = window ? *window : whole;
+	f->k = k;
+	f->unit = cfg->metric == FLIPAA_METRIC_LUMA ? (double)FA_ENC_ONE * FA_LUMA_ONE : (double)FA_ENC_ONE;
+	f->inv_gamma = (float)(1.0 / cfg->gamma);
+	atomic_init(&f->grad_sum, 0);
+	atomic_init(&f->grad_count, 0);
+
+	if (cfg->threshold_mode == FLIPAA_THRESHOLD_FRAME) {
+		size_t bytes;
+		fa_store_ranges(cfg->primary, &f->win, &f->store);
+		if (!mul_size(f->store.count, sizeof(fa_sample), &bytes)) {
+			fa_free(cfg, f);
+			return FLIPAA_ERROR_NOMEM;
+		}
+		f->store.s = (fa_sample *)fa_alloc(cfg, bytes);
+		if (!f->store.s) {
+			fa_free(cfg, f);
+			return FLIPAA_ERROR_NOMEM;
+		}
+		memset(f->store.s, 0, bytes);
+	} else if (cfg->threshold_mode == FLIPAA_THRESHOLD_FIXED) {
+		set_threshold(f, cfg->threshold_fixed);
+	} else {
+		/* PREVIOUS: until a previous mean is given, the first frame uses
+		 * threshold_fixed (clamped like every other mean-based value) */
+		set_threshold(f, clamp_threshold(f, cfg->threshold_fixed));
+	}
+	*out = f;
+	return FLIPAA_OK;
+}
+
+void flipaa_frame_destroy(flipaa_frame *frame)
+{
+	flipaa_config cfg;
+	if (!frame)
+		return;
+	cfg = frame->cfg;
+	fa_free(&cfg, frame->store.s);
+	fa_free(&cfg, frame);
+}
+
+size_t flipaa_frame_bytes(const flipaa_frame *frame)
+{
+	if (!frame)
+		return 0;
+	return sizeof *frame + (frame->store.s ? frame->store.count * sizeof(fa_sample) : 0);
+}
+
+flipaa_isa flipaa_frame_isa(const flipaa_frame *frame)
+{
+	return frame ? frame->k->isa : FLIPAA_ISA_SCALAR;
+}
+
+flipaa_status flipaa_frame_threshold(const flipaa_frame *frame, double *threshold)
+{
+	if (!frame || !threshold)
+		return FLIPAA_ERROR_NULL;
+	if (!frame->threshold_known)
+		return FLIPAA_ERROR_STATE;
+	*threshold = frame->threshold;
+	return FLIPAA_OK;
+}
+
+flipaa_status flipaa_frame_set_previous_mean(flipaa_frame *frame, double mean)
+{
+	if (!frame)
+		return FLIPAA_ERROR_NULL;
+	if (frame->cfg.threshold_mode != FLIPAA_THRESHOLD_PREVIOUS)
+		return FLIPAA_ERROR_STATE;
+	if (!in_range(mean, 0.0, 4.0))
+		return FLIPAA_ERROR_THRESHOLD;
+	frame->prev_mean = mean;
+	frame->have_prev = 1;
+	set_threshold(frame, clamp_threshold(frame, frame->cfg.threshold_scale * mean));
+	return FLIPAA_OK;
+}
+
+flipaa_status flipaa_frame_mean(const flipaa_frame *frame, double *mean)
+{
+	uint64_t sum, count;
+	if (!frame || !mean)
+		return FLIPAA_ERROR_NULL;
+	sum = atomic_load(&((flipaa_frame *)frame)->grad_sum);
+	count = atomic_load(&((flipaa_frame *)frame)->grad_count);
+	if (count == 0)
+		return FLIPAA_ERROR_STATE;
+	*mean = ((double)sum / (double)count) / frame->unit;
+	return FLIPAA_OK;
+}
+
+/* ------------------------------------------------------------------------- */
+/* Tracing into a store                                                      */
+/* ------------------------------------------------------------------------- */
+typedef struct fa_tracer {
+	flipaa_trace_fn fn;
+	void *user;
+	flipaa_stats *stats;
+} fa_tracer;
+
+typedef struct fa_packet {
+	_Alignas(16) int valid[4];
+	double x[4], y[4];
+	float r[4], g[4], b[4], f[4], t[4];
+} fa_packet;
+
+static int trace_packet(const fa_tracer *tr, fa_packet *p, unsigned kind)
+{
+	flipaa_trace_args a;
+	int n = 0, l;
+	for (l = 0; l < 4; l++)
+		n += p->valid[l] != 0;
+	if (n == 0)
+		return 0;
+	a.valid = p->valid;
+	a.x = p->x;
+	a.y = p->y;
+	a.r = p->r;
+	a.g = p->g;
+	a.b = p->b;
+	a.f = p->f;
+	a.t = p->t;
+	a.kind = kind;
+	a.active = n;
+	a.user = tr->user;
+	tr->stats->packets++;
+	tr->stats->active_lanes += (uint64_t)n;
+	if (kind == FLIPAA_RAYS_PRIMARY)
+		tr->stats->primary_rays += (uint64_t)n;
+	else if (kind == FLIPAA_RAYS_REFINE)
+		tr->stats->refine_rays += (uint64_t)n;
+	else
+		tr->stats->escalate_rays += (uint64_t)n;
+	return tr->fn(&a);
+}
+
+static uint16_t encode_channel(float c, float inv_gamma)
+{
+	float e;
+	if (!(c > 0.0f))
+		return 0;
+	if (c >= 1.0f)
+		return (uint16_t)FA_ENC_ONE;
+	e = inv_gamma == 1.0f ? c : powf(c, inv_gamma);
+	return (uint16_t)(e * (float)FA_ENC_ONE + 0.5f);
+}
+
+static uint16_t encode_linear(float c)
+{
+	if (!(c > 0.0f))
+		return 0;
+	if (c >= 1.0f)
+		return (uint16_t)FA_ENC_ONE;
+	return (uint16_t)(c * (float)FA_ENC_ONE + 0.5f);
+}
+
+/* Store colour, encoded colour and the non-finite flag of one sample. */
+static void fill_sample(const flipaa_frame *fr, fa_sample *s, float r, float g, float b, float f, float t)
+{
+	s->c[0] = r; s->c[1] = g; s->c[2] = b; s->c[3] = f; s->c[4] = t;
+	s->bad = !(isfinite(r) && isfinite(g) && isfinite(b) && isfinite(f) && isfinite(t));
+	if (s->bad) {
+		s->e[0] = s->e[1] = s->e[2] = s->e[3] = 0;
+		return;
+	}
+	s->e[0] = encode_channel(r, fr->inv_gamma);
+	s->e[1] = encode_channel(g, fr->inv_gamma);
+	s->e[2] = encode_channel(b, fr->inv_gamma);
+	s->e[3] = fr->cfg.use_transmit ? encode_linear(t) : 0;
+}
+
+/* Which samples of `st` a call traces: frame mode traces the ones owned by
+ * pixels of `own`; one-pass mode traces all of them (own == NULL). */
+static flipaa_status trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_rect *own,
+                                 const fa_tracer *tr)
+{
+	int c;
+	for (c = 0; c < FA_CLASSES; c++) {
+		const fa_class_range *cr = &st->cls[c];
+		int lg0, lg1, pg0, pg1, lg, pg;
+		if (cr->nlines <= 0 || cr->npos <= 0)
+			continue;
+		/* packets: 2x2 groups of (line, pos), aligned globally */
+		lg0 = cr->line0 >> 1;
+		lg1 = (cr->line0 + cr->nlines - 1) >> 1;
+		pg0 = cr->pos0 >> 1;
+		pg1 = (cr->pos0 + cr->npos - 1) >> 1;
+		for (lg = lg0; lg <= lg1; lg++) {
+			for (pg = pg0; pg <= pg1; pg++) {
+				fa_packet p;
+				size_t idx[4];
+				int l, any = 0;
+				for (l = 0; l < 4; l++) {
+					fa_ref r;
+					r.cls = c;
+					r.line = 2 * lg + (l >> 1);
+					r.pos = 2 * pg + (l & 1);
+					p.valid[l] = 0;
+					p.x[l] = p.y[l] = 0.0;
+					if (r.line < cr->line0 || r.line >= cr->line0 + cr->nlines ||
+					    r.pos < cr->pos0 || r.pos >= cr->pos0 + cr->npos)
+						continue;
+					if (own) {
+						int ox, oy;
+						fa_sample_owner(fr->cfg.primary, &fr->win, &r, &ox, &oy);
+						if (ox < own->x0 || ox >= own->x1 || oy < own->y0 || oy >= own->y1)
+							continue;
+					}
+					p.valid[l] = -1;
+					idx[l] = fa_store_index(st, &r);
+					fa_sample_position(fr->cfg.primary, &r, &p.x[l], &p.y[l]);
+					any = 1;
+				}
+				if (!any)
+					continue;
+				if (trace_packet(tr, &p, FLIPAA_RAYS_PRIMARY))
+					return FLIPAA_ERROR_ABORTED;
+				for (l = 0; l < 4; l++) {
+					if (!p.valid[l])
+						continue;
+					fill_sample(fr, &st->s[idx[l]], p.r[l], p.g[l], p.b[l], p.f[l], p.t[l]);
+					if (st->s[idx[l]].bad)
+						tr->stats->nonfinite_samples++;
+				}
+			}
+		}
+	}
+	return FLIPAA_OK;
+}
+
+flipaa_status flipaa_presample(flipaa_frame *frame, const flipaa_rect *tile,
+                               flipaa_trace_fn trace, void *user, flipaa_stats *stats)
+{
+	flipaa_stats local;
+	fa_tracer tr;
+	flipaa_status st;
+	if (!frame || !tile || !trace)
+		return FLIPAA_ERROR_NULL;
+	if (frame->cfg.threshold_mode != FLIPAA_THRESHOLD_FRAME || frame->presample_done)
+		return FLIPAA_ERROR_STATE;
+	if (!rect_valid(tile) || !rect_inside(tile, &frame->win))
+		return FLIPAA_ERROR_RECT;
+	memset(&local, 0, sizeof local);
+	tr.fn = trace;
+	tr.user = user;
+	tr.stats = &local;
+	st = trace_store(frame, &frame->store, tile, &tr);
+	if (stats)
+		flipaa_stats_add(stats, &local);
+	return st;
+}
+
+/* ------------------------------------------------------------------------- */
+/* Detection                                                                 */
+/* ------------------------------------------------------------------------- */
+/* Per-call scratch for a row of pixels. */
+typedef struct fa_rowbuf {
+	int n;
+	uint16_t *e;      /* [4 slots][4 ch][n] */
+	uint8_t *bad;     /* [n] any primary sample bad */
+	uint32_t *gmax;   /* [n] */
+	uint32_t *gsum;   /* [n] */
+} fa_rowbuf;
+
+/* Gradients of the pixels (x0..x0+n-1, j) from store st. */
+static void row_gradients(const flipaa_frame *fr, const fa_store *st, int x0, int j, fa_rowbuf *rb)
+{
+	fa_grad_job job;
+	int p, k = 0, s, ch, n = rb->n;
+	for (p = 0; p < n; p++) {
+		fa_ref refs[4];
+		uint8_t bad = 0;
+		k = fa_pixel_refs(fr->cfg.primary, x0 + p, j, refs);
+		for (s = 0; s < k; s++) {
+			const fa_sample *smp = &st->s[fa_store_index(st, &refs[s])];
+			for (ch = 0; ch < 4; ch++)
+				rb->e[(s * 4 + ch) * n + p] = smp->e[ch];
+			bad |= smp->bad;
+		}
+		rb->bad[p] = bad;
+	}
+	job.n = n;
+	job.k = k;
+	job.stride = n;
+	job.metric = fr->cfg.metric;
+	job.e = rb->e;
+	job.gmax = rb->gmax;
+	job.gsum = rb->gsum;
+	fr->k->gradients(&job);
+}
+
+static uint32_t metric_diff(flipaa_metric m, const uint16_t *a, const uint16_t *b)
+{
+	int32_t d0 = (int32_t)a[0] - b[0], d1 = (int32_t)a[1] - b[1];
+	int32_t d2 = (int32_t)a[2] - b[2], d3 = (int32_t)a[3] - b[3];
+	uint32_t a0 = (uint32_t)(d0 < 0 ? -d0 : d0), a1 = (uint32_t)(d1 < 0 ? -d1 : d1);
+	uint32_t a2 = (uint32_t)(d2 < 0 ? -d2 : d2), a3 = (uint32_t)(d3 < 0 ? -d3 : d3);
+	if (m == FLIPAA_METRIC_SUM)
+		return a0 + a1 + a2 + a3;
+	if (m == FLIPAA_METRIC_MAX) {
+		uint32_t v = a0 > a1 ? a0 : a1;
+		v = v > a2 ? v : a2;
+		return v > a3 ? v : a3;
+	} else {
+		int32_t l = FA_LUMA_R * d0 + FA_LUMA_G * d1 + FA_LUMA_B * d2;
+		return (uint32_t)(l < 0 ? -l : l) + FA_LUMA_ONE * a3;
+	}
+}
+
+/* NEIGHBOUR: the largest difference between a pixel's edge samples and the
+ * neighbouring samples on the same edge lines (the next pixel's sample on
+ * the same H line, the next row's sample on the same V line).  These catch
+ * patterns that a pixel's own samples agree on by chance (moire). */
+static uint32_t neighbour_gradient(const flipaa_frame *fr, const fa_store *st, int i, int j)
+{
+	fa_ref refs[4];
+	int k = fa_pixel_refs(fr->cfg.primary, i, j, refs), s;
+	uint32_t g = 0;
+	for (s = 0; s < k; s++) {
+		const fa_class_range *cr = &st->cls[refs[s].cls];
+		const fa_sample *a;
+		int d;
+		if (refs[s].cls == FA_CLASS_C)
+			continue;
+		a = &st->s[fa_store_index(st, &refs[s])];
+		for (d = -1; d <= 1; d += 2) {
+			fa_ref q = refs[s];
+			const fa_sample *b;
+			uint32_t v;
+			q.pos += d;
+			if (q.pos < cr->pos0 || q.pos >= cr->pos0 + cr->npos)
+				continue;
+			b = &st->s[fa_store_index(st, &q)];
+			if (a->bad || b->bad)
+				continue;
+			v = metric_diff(fr->cfg.metric, a->e, b->e);
+			if (v > g)
+				g = v;
+		}
+	}
+	return g;
+}
+
+/* ------------------------------------------------------------------------- */
+/* Tile rendering                                                            */
+/* ------------------------------------------------------------------------- */
+static int imin(int a, int b) { return a < b ? a : b; }
+static int imax(int a, int b) { return a > b ? a : b; }
+
+typedef struct fa_refined {
+	float sum[5];       /* ((l0+l1)+(l2+l3)) per packet, packets in order */
+	int count;          /* good samples */
+	int level;          /* 0 none, 1 refined, 2 escalated */
+} fa_refined;
+
+/* Trace one refinement level of pixel (i, j); adds the packet sums to *acc
+ * and the good samples' encoded values to the escalation range. */
+static flipaa_status refine_pixel(const flipaa_frame *fr, const fa_tracer *tr, int i, int j,
+                                  flipaa_refine pattern, int level, float acc[5], int *accn,
+                                  int *have, uint16_t lo[4], uint16_t hi[4])
+{
+	double u[16], v[16], stratum;
+	int n = fa_refine_points(pattern, i, j, u, v, &stratum), base, l, ch;
+	unsigned kind = level == 1 ? FLIPAA_RAYS_REFINE : FLIPAA_RAYS_ESCALATE;
+	for (base = 0; base < n; base += 4) {
+		fa_packet p;
+		float ps[5];
+		for (l = 0; l < 4; l++) {
+			int s = base + l;
+			double du = 0.0, dv = 0.0;
+			if (fr->cfg.jitter > 0.0) {
+				du = fr->cfg.jitter * stratum * (fa_jitter_hash(i, j, level, s, 0) - 0.5);
+				dv = fr->cfg.jitter * stratum * (fa_jitter_hash(i, j, level, s, 1) - 0.5);
+			}
+			p.valid[l] = -1;
+			p.x[l] = i - 0.5 + u[s] + du;
+			p.y[l] = j - 0.5 + v[s] + dv;
+		}
+		if (trace_packet(tr, &p, kind))
+			return FLIPAA_ERROR_ABORTED;
+		{
+			fa_sample smp[4];
+			float lane[4][5];
+			for (l = 0; l < 4; l++) {
+				fill_sample(fr, &smp[l], p.r[l], p.g[l], p.b[l], p.f[l], p.t[l]);
+				for (ch = 0; ch < 5; ch++)
+					lane[l][ch] = smp[l].bad ? 0.0f : smp[l].c[ch];
+				if (smp[l].bad) {
+					tr->stats->nonfinite_samples++;
+					continue;
+				}
+				(*accn)++;
+				for (ch = 0; ch < 4; ch++) {
+					if (!*have || smp[l].e[ch] < lo[ch]) lo[ch] = smp[l].e[ch];
+					if (!*have || smp[l].e[ch] > hi[ch]) hi[ch] = smp[l].e[ch];
+				}
+				*have = 1;
+			}
+			for (ch = 0; ch < 5; ch++)
+				ps[ch] = (lane[0][ch] + lane[1][ch]) + (lane[2][ch] + lane[3][ch]);
+		}
+		for (ch = 0; ch < 5; ch++)
+			acc[ch] = acc[ch] + ps[ch];
+	}
+	return FLIPAA_OK;
+}
+
+/* The sample range of a refined pixel in metric units: the metric applied
+ * to (hi - lo) per channel. */
+static uint32_t range_metric(flipaa_metric m, const uint16_t lo[4], const uint16_t hi[4])
+{
+	uint16_t z[4] = { 0, 0, 0, 0 }, d[4];
+	int ch;
+	for (ch = 0; ch < 4; ch++)
+		d[ch] = (uint16_t)(hi[ch] - lo[ch]);
+	if (m == FLIPAA_METRIC_LUMA) {
+		/* luma range is not the luma of the channel ranges; bound it by
+		 * the channel ranges with the luma weights (never below the
+		 * true range, so escalation errs towards more samples) */
+		return (uint32_t)(FA_LUMA_R * d[0] + FA_LUMA_G * d[1] + FA_LUMA_B * d[2]) + FA_LUMA_ONE * d[3];
+	}
+	return metric_diff(m, d, z);
+}
+
+typedef struct fa_scratch {
+	fa_rowbuf rb;
+	uint8_t *exceed;     /* [decision rect] */
+	float *pc;           /* [4 slots][5 ch][n] primary colours */
+	float *rsum;         /* [5][n] */
+	float *count;        /* [n] */
+} fa_scratch;
+
+flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
+                                 flipaa_trace_fn trace, void *user,
+                                 float *out, size_t out_stride,
+                                 uint8_t *counts, size_t counts_stride,
+                                 flipaa_stats *stats)
+{
+	const flipaa_config *cfg;
+	flipaa_stats local;
+	fa_tracer tr;
+	fa_store local_store, *st;
+	flipaa_rect dec;          /* pixels whose decisions this tile needs */
+	flipaa_rect need;         /* pixels whose primary samples it needs */
+	fa_scratch sc;
+	flipaa_status status = FLIPAA_OK;
+	int tw, th, dw, dh, j, one_pass;
+	uint64_t gsum = 0, gcount = 0;
+	unsigned char *mem = NULL;
+	size_t bytes, off;
+
+	if (!frame || !tile || !trace || !out)
+		return FLIPAA_ERROR_NULL;
+	cfg = &frame->cfg;
+	if (!rect_valid(tile) || !rect_inside(tile, &frame->win))
+		return FLIPAA_ERROR_RECT;
+	tw = tile->x1 - tile->x0;
+	th = tile->y1 - tile->y0;
+	if (out_stride < (size_t)tw * 5 || (counts && counts_stride < (size_t)tw))
+		return FLIPAA_ERROR_STRIDE;
+	one_pass = cfg->threshold_mode != FLIPAA_THRESHOLD_FRAME;
+	if (!one_pass && !frame->presample_done)
+		return FLIPAA_ERROR_STATE;
+
+	/* Decisions per aligned 2x2 block need the block mates' gradients;
+	 * NEIGHBOUR needs the next samples along each edge line. */
+	dec = *tile;
+	if (cfg->flags & FLIPAA_FLAG_BLOCK2X2) {
+		dec.x0 = imax(dec.x0 & ~1, frame->win.x0);
+		dec.y0 = imax(dec.y0 & ~1, frame->win.y0);
+		dec.x1 = imin((dec.x1 + 1) & ~1, frame->win.x1);
+		dec.y1 = imin((dec.y1 + 1) & ~1, frame->win.y1);
+	}
+	need = dec;
+	if (cfg->flags & FLIPAA_FLAG_NEIGHBOUR) {
+		need.x0 = imax(need.x0 - 1, frame->win.x0);
+		need.y0 = imax(need.y0 - 1, frame->win.y0);
+		need.x1 = imin(need.x1 + 1, frame->win.x1);
+		need.y1 = imin(need.y1 + 1, frame->win.y1);
+	}
+	dw = dec.x1 - dec.x0;
+	dh = dec.y1 - dec.y0;
+
+	memset(&local, 0, sizeof local);
+	tr.fn = trace;
+	tr.user = user;
+	tr.stats = &local;
+
+	/* one allocation for all scratch (and the one-pass store) */
+	{
+		size_t n = (size_t)dw;
+		size_t sz[8];
+		int q;
+		memset(&local_store, 0, sizeof local_store);
+		if (one_pass)
+			fa_store_ranges(cfg->primary, &need, &local_store);
+		sz[0] = 16 * n * sizeof(uint16_t);
+		sz[1] = n;
+		sz[2] = n * sizeof(uint32_t);
+		sz[3] = n * sizeof(uint32_t);
+		sz[4] = (size_t)dw * (size_t)dh;
+		sz[5] = 20 * n * sizeof(float);
+		sz[6] = 6 * n * sizeof(float);
+		sz[7] = one_pass ? local_store.count * sizeof(fa_sample) : 0;
+		bytes = 0;
+		for (q = 0; q < 8; q++)
+			bytes += (sz[q] + 15) & ~(size_t)15;
+		mem = (unsigned char *)fa_alloc(cfg, bytes);
+		if (!mem)
+			return FLIPAA_ERROR_NOMEM;
+		off = 0;
+#define FA_TAKE(type, field, q) do { field = (type)(void *)(mem + off); off += (sz[q] + 15) & ~(size_t)15; } while (0)
+		FA_TAKE(uint16_t *, sc.rb.e, 0);
+		FA_TAKE(uint8_t *, sc.rb.bad, 1);
+		FA_TAKE(uint32_t *, sc.rb.gmax, 2);
+		FA_TAKE(uint32_t *, sc.rb.gsum, 3);
+		FA_TAKE(uint8_t *, sc.exceed, 4);
+		FA_TAKE(float *, sc.pc, 5);
+		FA_TAKE(float *, sc.rsum, 6);
+		local_store.s = NULL;
+		if (one_pass)
+			FA_TAKE(fa_sample *, local_store.s, 7);
+#undef FA_TAKE
+		sc.count = sc.rsum + 5 * n;
+	}
+
+	if (one_pass) {
+		status = trace_store(frame, &local_store, NULL, &tr);
+		if (status != FLIPAA_OK)
+			goto done;
+		st = &local_store;
+	} else {
+		st = &frame->store;
+	}
+
+	/* 1. decisions for the decision rectangle */
+	for (j = dec.y0; j < dec.y1; j++) {
+		int p;
+		sc.rb.n = dw;
+		row_gradients(frame, st, dec.x0, j, &sc.rb);
+		for (p = 0; p < dw; p++) {
+			int x = dec.x0 + p;
+			uint32_t g = sc.rb.gmax[p];
+			int in_tile = x >= tile->x0 && x < tile->x1 && j >= tile->y0 && j < tile->y1;
+			if ((cfg->flags & FLIPAA_FLAG_NEIGHBOUR) && !sc.rb.bad[p]) {
+				uint32_t gn = neighbour_gradient(frame, st, x, j);
+				if (gn > g)
+					g = gn;
+			}
+			sc.exceed[(size_t)(j - dec.y0) * dw + p] =
+				(uint8_t)(sc.rb.bad[p] || (uint64_t)g > frame->ti);
+			if (one_pass && in_tile && !sc.rb.bad[p]) {
+				gsum += sc.rb.gsum[p];
+				gcount += (uint64_t)(cfg->primary == FLIPAA_PRIMARY_FLIPTRI ? 3 : 6);
+			}
+		}
+	}
+	if (cfg->flags & FLIPAA_FLAG_BLOCK2X2) {
+		/* OR over each aligned 2x2 block (blocks are whole inside dec) */
+		int by, bx;
+		for (by = dec.y0; by < dec.y1; by = (by | 1) + 1) {
+			for (bx = dec.x0; bx < dec.x1; bx = (bx | 1) + 1) {
+				int y2 = imin(by | 1, dec.y1 - 1), x2 = imin(bx | 1, dec.x1 - 1), yy, xx;
+				uint8_t any = 0;
+				for (yy = by; yy <= y2; yy++)
+					for (xx = bx; xx <= x2; xx++)
+						any |= sc.exceed[(size_t)(yy - dec.y0) * dw + (xx - dec.x0)] & 1;
+				if (any)
+					for (yy = by; yy <= y2; yy++)
+						for (xx = bx; xx <= x2; xx++)
+							sc.exceed[(size_t)(yy - dec.y0) * dw + (xx - dec.x0)] |= 2;
+			}
+		}
+	}
+
+	/* 2. refine and resolve the tile, row by row */
+	for (j = tile->y0; j < tile->y1; j++) {
+		fa_resolve_job job;
+		int p, k = 0, s, ch;
+		for (p = 0; p < tw; p++) {
+			int x = tile->x0 + p;
+			fa_ref refs[4];
+			int good = 0, have = 0, accn = 0;
+			uint16_t lo[4] = { 0, 0, 0, 0 }, hi[4] = { 0, 0, 0, 0 };
+			float acc1[5] = { 0, 0, 0, 0, 0 }, acc2[5] = { 0, 0, 0, 0, 0 };
+			uint8_t ex = sc.exceed[(size_t)(j - dec.y0) * dw + (x - dec.x0)];
+			k = fa_pixel_refs(cfg->primary, x, j, refs);
+			for (s = 0; s < k; s++) {
+				const fa_sample *smp = &st->s[fa_store_index(st, &refs[s])];
+				for (ch = 0; ch < 5; ch++)
+					sc.pc[(s * 5 + ch) * tw + p] = smp->bad ? 0.0f : smp->c[ch];
+				if (!smp->bad) {
+					good++;
+					for (ch = 0; ch < 4; ch++) {
+						if (!have || smp->e[ch] < lo[ch]) lo[ch] = smp->e[ch];
+						if (!have || smp->e[ch] > hi[ch]) hi[ch] = smp->e[ch];
+					}
+					have = 1;
+				}
+			}
+			if (ex && cfg->refine != FLIPAA_REFINE_NONE) {
+				status = refine_pixel(frame, &tr, x, j, cfg->refine, 1, acc1, &accn, &have, lo, hi);
+				if (status != FLIPAA_OK)
+					goto done;
+				local.pixels_refined++;
+				if (cfg->escalate != FLIPAA_REFINE_NONE && have &&
+				    (uint64_t)range_metric(cfg->metric, lo, hi) > frame->te) {
+					status = refine_pixel(frame, &tr, x, j, cfg->escalate, 2, acc2, &accn, &have, lo, hi);
+					if (status != FLIPAA_OK)
+						goto done;
+					local.pixels_escalated++;
+				}
+			}
+			for (ch = 0; ch < 5; ch++)
+				sc.rsum[ch * tw + p] = acc1[ch] + acc2[ch];
+			sc.count[p] = (float)(good + accn);
+			if (counts)
+				counts[(size_t)(j - tile->y0) * counts_stride + p] = (uint8_t)(good + accn);
+		}
+		job.n = tw;
+		job.k = k;
+		job.stride = tw;
+		job.c = sc.pc;
+		job.rsum = sc.rsum;
+		job.count = sc.count;
+		job.out = out + (size_t)(j - tile->y0) * out_stride;
+		job.out_pixel_stride = 5;
+		frame->k->resolve(&job);
+	}
+	local.pixels += (uint64_t)tw * (uint64_t)th;
+	if (one_pass) {
+		atomic_fetch_add(&frame->grad_sum, gsum);
+		atomic_fetch_add(&frame->grad_count, gcount);
+	}
+
+done:
+	fa_free(cfg, mem);
+	if (stats)
+		flipaa_stats_add(stats, &local);
+	return status;
+}
+
+flipaa_status flipaa_frame_finish_presample(flipaa_frame *frame)
+{
+	fa_rowbuf rb;
+	unsigned char *mem;
+	size_t n;
+	uint64_t sum = 0, count = 0;
+	int j, p, pairs;
+	double mean;
+	if (!frame)
+		return FLIPAA_ERROR_NULL;
+	if (frame->cfg.threshold_mode != FLIPAA_THRESHOLD_FRAME || frame->presample_done)
+		return FLIPAA_ERROR_STATE;
+	n = (size_t)(frame->win.x1 - frame->win.x0);
+	mem = (unsigned char *)fa_alloc(&frame->cfg, n * (16 * sizeof(uint16_t) + 1 + 2 * sizeof(uint32_t)) + 64);
+	if (!mem)
+		return FLIPAA_ERROR_NOMEM;
+	rb.n = (int)n;
+	rb.gmax = (uint32_t *)(void *)mem;
+	rb.gsum = rb.gmax + n;
+	rb.e = (uint16_t *)(void *)(rb.gsum + n);
+	rb.bad = (uint8_t *)(rb.e + 16 * n);
+	pairs = frame->cfg.primary == FLIPAA_PRIMARY_FLIPTRI ? 3 : 6;
+	/* exact integer sum: the same bits for any tiling or thread count */
+	for (j = frame->win.y0; j < frame->win.y1; j++) {
+		row_gradients(frame, &frame->store, frame->win.x0, j, &rb);
+		for (p = 0; p < (int)n; p++) {
+			if (rb.bad[p])
+				continue;
+			sum += rb.gsum[p];
+			count += (uint64_t)pairs;
+		}
+	}
+	fa_free(&frame->cfg, mem);
+	atomic_store(&frame->grad_sum, sum);
+	atomic_store(&frame->grad_count, count);
+	mean = count ? ((double)sum / (double)count) / frame->unit : 0.0;
+	set_threshold(frame, clamp_threshold(frame, frame->cfg.threshold_scale * mean));
+	frame->presample_done = 1;
+	return FLIPAA_OK;
+}

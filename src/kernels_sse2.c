@@ -1,0 +1,165 @@
+/*
+ * kernels_sse2.c - SSE2 twins of kernels_scalar.c (bit-identical results).
+ *
+ * Copyright (C) 2026 the flipaa authors.
+ * SPDX-License-Identifier: AGPL-3.0-or-later
+ *
+ * Compiled with -msse2 only.  Gradients work on 8 pixels at a time in
+ * 16-bit lanes (|a-b| of unsigned values is exact with saturating
+ * subtraction) and are widened to 32 bits before they are summed.  The LUMA
+ * weighting runs in float, where every product and partial sum is an integer
+ * below 2^24 and therefore exact.  The resolve adds in the scalar order.
+ */
+#include "flipaa_impl.h"
+
+#include <emmintrin.h>
+
+#ifndef FA_SSE_SUFFIX
+#define FA_SSE_SUFFIX(name) name##_sse2
+#endif
+
+static inline __m128i absdiff_epu16(__m128i a, __m128i b)
+{
+	return _mm_or_si128(_mm_subs_epu16(a, b), _mm_subs_epu16(b, a));
+}
+
+static inline __m128i max_epu16(__m128i a, __m128i b)
+{
+#ifdef FA_HAVE_SSE41
+	return _mm_max_epu16(a, b);
+#else
+	const __m128i bias = _mm_set1_epi16((short)0x8000);
+	return _mm_xor_si128(_mm_max_epi16(_mm_xor_si128(a, bias), _mm_xor_si128(b, bias)), bias);
+#endif
+}
+
+static inline __m128i max_epu32(__m128i a, __m128i b)
+{
+#ifdef FA_HAVE_SSE41
+	return _mm_max_epu32(a, b);
+#else
+	const __m128i bias = _mm_set1_epi32((int)0x80000000u);
+	__m128i gt = _mm_cmpgt_epi32(_mm_xor_si128(a, bias), _mm_xor_si128(b, bias));
+	return _mm_or_si128(_mm_and_si128(gt, a), _mm_andnot_si128(gt, b));
+#endif
+}
+
+/* 32-bit |luma(a - b)| + 256 |dt| for 4 pixels (lanes of 32-bit ints) */
+static inline __m128i luma4(__m128i ar, __m128i ag, __m128i ab, __m128i br, __m128i bg, __m128i bb, __m128i dt)
+{
+#ifdef FA_HAVE_SSE41
+	__m128i l = _mm_add_epi32(_mm_add_epi32(
+		_mm_mullo_epi32(_mm_sub_epi32(ar, br), _mm_set1_epi32(FA_LUMA_R)),
+		_mm_mullo_epi32(_mm_sub_epi32(ag, bg), _mm_set1_epi32(FA_LUMA_G))),
+		_mm_mullo_epi32(_mm_sub_epi32(ab, bb), _mm_set1_epi32(FA_LUMA_B)));
+	l = _mm_abs_epi32(l);
+#else
+	__m128 lf = _mm_add_ps(_mm_add_ps(
+		_mm_mul_ps(_mm_cvtepi32_ps(_mm_sub_epi32(ar, br)), _mm_set1_ps((float)FA_LUMA_R)),
+		_mm_mul_ps(_mm_cvtepi32_ps(_mm_sub_epi32(ag, bg)), _mm_set1_ps((float)FA_LUMA_G))),
+		_mm_mul_ps(_mm_cvtepi32_ps(_mm_sub_epi32(ab, bb)), _mm_set1_ps((float)FA_LUMA_B)));
+	__m128i l = _mm_cvtps_epi32(lf);
+	__m128i m = _mm_srai_epi32(l, 31);
+	l = _mm_sub_epi32(_mm_xor_si128(l, m), m);
+#endif
+	return _mm_add_epi32(l, _mm_slli_epi32(dt, 8));
+}
+
+void FA_SSE_SUFFIX(fa_gradients)(const fa_grad_job *job)
+{
+	const int n = job->n, k = job->k, st = job->stride;
+	const __m128i zero = _mm_setzero_si128();
+	int p = 0;
+	for (; p + 8 <= n; p += 8) {
+		__m128i gmax_lo = zero, gmax_hi = zero, gsum_lo = zero, gsum_hi = zero;
+		int a, b;
+		for (a = 0; a < k; a++) {
+			for (b = a + 1; b < k; b++) {
+				const uint16_t *ea = job->e + (size_t)(a * 4) * st + p;
+				const uint16_t *eb = job->e + (size_t)(b * 4) * st + p;
+				__m128i a0 = _mm_loadu_si128((const __m128i *)(const void *)ea);
+				__m128i a1 = _mm_loadu_si128((const __m128i *)(const void *)(ea + st));
+				__m128i a2 = _mm_loadu_si128((const __m128i *)(const void *)(ea + 2 * st));
+				__m128i a3 = _mm_loadu_si128((const __m128i *)(const void *)(ea + 3 * st));
+				__m128i b0 = _mm_loadu_si128((const __m128i *)(const void *)eb);
+				__m128i b1 = _mm_loadu_si128((const __m128i *)(const void *)(eb + st));
+				__m128i b2 = _mm_loadu_si128((const __m128i *)(const void *)(eb + 2 * st));
+				__m128i b3 = _mm_loadu_si128((const __m128i *)(const void *)(eb + 3 * st));
+				__m128i d3 = absdiff_epu16(a3, b3);
+				__m128i glo, ghi;
+				if (job->metric == FLIPAA_METRIC_SUM) {
+					__m128i d0 = absdiff_epu16(a0, b0), d1 = absdiff_epu16(a1, b1);
+					__m128i d2 = absdiff_epu16(a2, b2);
+					glo = _mm_add_epi32(_mm_add_epi32(_mm_unpacklo_epi16(d0, zero), _mm_unpacklo_epi16(d1, zero)),
+					                    _mm_add_epi32(_mm_unpacklo_epi16(d2, zero), _mm_unpacklo_epi16(d3, zero)));
+					ghi = _mm_add_epi32(_mm_add_epi32(_mm_unpackhi_epi16(d0, zero), _mm_unpackhi_epi16(d1, zero)),
+					                    _mm_add_epi32(_mm_unpackhi_epi16(d2, zero), _mm_unpackhi_epi16(d3, zero)));
+				} else if (job->metric == FLIPAA_METRIC_MAX) {
+					__m128i m = max_epu16(max_epu16(absdiff_epu16(a0, b0), absdiff_epu16(a1, b1)),
+					                      max_epu16(absdiff_epu16(a2, b2), d3));
+					glo = _mm_unpacklo_epi16(m, zero);
+					ghi = _mm_unpackhi_epi16(m, zero);
+				} else {
+					glo = luma4(_mm_unpacklo_epi16(a0, zero), _mm_unpacklo_epi16(a1, zero), _mm_unpacklo_epi16(a2, zero),
+					            _mm_unpacklo_epi16(b0, zero), _mm_unpacklo_epi16(b1, zero), _mm_unpacklo_epi16(b2, zero),
+					            _mm_unpacklo_epi16(d3, zero));
+					ghi = luma4(_mm_unpackhi_epi16(a0, zero), _mm_unpackhi_epi16(a1, zero), _mm_unpackhi_epi16(a2, zero),
+					            _mm_unpackhi_epi16(b0, zero), _mm_unpackhi_epi16(b1, zero), _mm_unpackhi_epi16(b2, zero),
+					            _mm_unpackhi_epi16(d3, zero));
+				}
+				gsum_lo = _mm_add_epi32(gsum_lo, glo);
+				gsum_hi = _mm_add_epi32(gsum_hi, ghi);
+				gmax_lo = max_epu32(gmax_lo, glo);
+				gmax_hi = max_epu32(gmax_hi, ghi);
+			}
+		}
+		_mm_storeu_si128((__m128i *)(void *)(job->gmax + p), gmax_lo);
+		_mm_storeu_si128((__m128i *)(void *)(job->gmax + p + 4), gmax_hi);
+		_mm_storeu_si128((__m128i *)(void *)(job->gsum + p), gsum_lo);
+		_mm_storeu_si128((__m128i *)(void *)(job->gsum + p + 4), gsum_hi);
+	}
+	if (p < n) {
+		fa_grad_job tail = *job;
+		tail.n = n - p;
+		tail.e = job->e + p;
+		tail.gmax = job->gmax + p;
+		tail.gsum = job->gsum + p;
+		fa_gradients_scalar(&tail);
+	}
+}
+
+void FA_SSE_SUFFIX(fa_resolve)(const fa_resolve_job *job)
+{
+	const int n = job->n, k = job->k, st = job->stride;
+	const __m128 zero = _mm_setzero_ps();
+	int p = 0;
+	for (; p + 4 <= n; p += 4) {
+		__m128 cnt = _mm_loadu_ps(job->count + p);
+		__m128 ok = _mm_cmpgt_ps(cnt, zero);
+		float res[5][4];
+		int ch, s, l;
+		for (ch = 0; ch < 5; ch++) {
+			__m128 sum = _mm_loadu_ps(job->c + (size_t)ch * st + p);
+			for (s = 1; s < k; s++)
+				sum = _mm_add_ps(sum, _mm_loadu_ps(job->c + (size_t)(s * 5 + ch) * st + p));
+			sum = _mm_add_ps(sum, _mm_loadu_ps(job->rsum + (size_t)ch * st + p));
+			/* lanes with count 0 divide by 1 and are then masked to 0 */
+			_mm_storeu_ps(res[ch], _mm_and_ps(ok, _mm_div_ps(sum, _mm_or_ps(_mm_and_ps(ok, cnt),
+			                                                   _mm_andnot_ps(ok, _mm_set1_ps(1.0f))))));
+		}
+		for (l = 0; l < 4; l++) {
+			float *o = job->out + (size_t)(p + l) * job->out_pixel_stride;
+			for (ch = 0; ch < 5; ch++)
+				o[ch] = res[ch][l];
+		}
+	}
+	if (p < n) {
+		fa_resolve_job tail = *job;
+		tail.n = n - p;
+		tail.c = job->c + p;
+		tail.rsum = job->rsum + p;
+		tail.count = job->count + p;
+		tail.out = job->out + (size_t)p * job->out_pixel_stride;
+		fa_resolve_scalar(&tail);
+	}
+}

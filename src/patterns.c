@@ -1,0 +1,210 @@
+/*
+ * patterns.c - sample positions, sharing and ownership.
+ *
+ * Copyright (C) 2026 the flipaa authors.
+ * SPDX-License-Identifier: AGPL-3.0-or-later
+ *
+ * Every pattern is defined for a pixel with even i and even j and mirrored
+ * (x -> 1-x for odd i, y -> 1-y for odd j) by the pixel's global parity.
+ * The primary patterns only use points on pixel edges and corners, so the
+ * mirrored copies meet: neighbours share those samples.
+ *
+ * FLIPTRI (Akenine-Moeller 2003), even/even pixel: top-edge midpoint
+ * (0.5, 0), left-edge midpoint (0, 0.5), corner (1, 1).  For a 2x2 block
+ * the four corner points coincide at the block centre; edge points sit on
+ * the block's boundary:
+ *
+ *          +--T--+--T--+        T, B: H samples (edge rows y = 2k)
+ *          |     |     |        L, R: V samples (edge cols x = 2k)
+ *          L     C     R        C   : one shared centre
+ *          |     |     |
+ *          +-----+-----+        per 2x2 block: 1 C + 8 boundary samples
+ *          |     |     |        shared by two blocks each
+ *          L     C     R        = 5 per 4 pixels = 1.25 per pixel
+ *          |     |     |
+ *          +--B--+--B--+
+ *
+ * FLIPQUAD (Akenine-Moeller & Stroem 2003), even/even pixel: T = (a, 0),
+ * R = (1, a), B = (1-a, 1), L = (0, 1-a).  Every pixel edge carries exactly
+ * one sample, shared by the two pixels of the edge: 2 samples per pixel.
+ *
+ * Ownership (frame mode): a sample belongs to one pixel of the window, the
+ * pixel below (H) / right of (V) / lower right of (C) the sample, clamped
+ * into the window.  The tile holding that pixel traces it.
+ */
+#include "flipaa_impl.h"
+
+static int clampi(int v, int lo, int hi)
+{
+	return v < lo ? lo : (v > hi ? hi : v);
+}
+
+int fa_pixel_refs(flipaa_primary primary, int i, int j, fa_ref refs[4])
+{
+	if (primary == FLIPAA_PRIMARY_FLIPTRI) {
+		refs[0].cls = FA_CLASS_H; refs[0].line = (j + 1) >> 1; refs[0].pos = i;
+		refs[1].cls = FA_CLASS_V; refs[1].line = (i + 1) >> 1; refs[1].pos = j;
+		refs[2].cls = FA_CLASS_C; refs[2].line = j >> 1;       refs[2].pos = i >> 1;
+		return 3;
+	}
+	/* FLIPQUAD: top, right, bottom, left edge */
+	refs[0].cls = FA_CLASS_H; refs[0].line = j;     refs[0].pos = i;
+	refs[1].cls = FA_CLASS_V; refs[1].line = i + 1; refs[1].pos = j;
+	refs[2].cls = FA_CLASS_H; refs[2].line = j + 1; refs[2].pos = i;
+	refs[3].cls = FA_CLASS_V; refs[3].line = i;     refs[3].pos = j;
+	return 4;
+}
+
+void fa_sample_position(flipaa_primary primary, const fa_ref *r, double *x, double *y)
+{
+	const double a = FLIPAA_FLIPQUAD_A;
+	if (primary == FLIPAA_PRIMARY_FLIPTRI) {
+		switch (r->cls) {
+		case FA_CLASS_H: *x = r->pos;                *y = 2.0 * r->line - 0.5; break;
+		case FA_CLASS_V: *x = 2.0 * r->line - 0.5;   *y = r->pos;              break;
+		default:         *x = 2.0 * r->pos + 0.5;    *y = 2.0 * r->line + 0.5; break;
+		}
+		return;
+	}
+	if (r->cls == FA_CLASS_H) {
+		double u = ((r->pos + r->line) & 1) ? 1.0 - a : a;
+		*x = r->pos - 0.5 + u;
+		*y = r->line - 0.5;
+	} else {
+		double v = ((r->pos + r->line) & 1) ? a : 1.0 - a;
+		*x = r->line - 0.5;
+		*y = r->pos - 0.5 + v;
+	}
+}
+
+void fa_store_ranges(flipaa_primary primary, const flipaa_rect *pix, fa_store *st)
+{
+	int x0 = pix->x0, y0 = pix->y0, x1 = pix->x1, y1 = pix->y1;
+	fa_class_range *h = &st->cls[FA_CLASS_H], *v = &st->cls[FA_CLASS_V], *c = &st->cls[FA_CLASS_C];
+	st->pix = *pix;
+	if (primary == FLIPAA_PRIMARY_FLIPTRI) {
+		h->line0 = (y0 + 1) >> 1; h->nlines = (y1 >> 1) - h->line0 + 1;
+		h->pos0 = x0;             h->npos = x1 - x0;
+		v->line0 = (x0 + 1) >> 1; v->nlines = (x1 >> 1) - v->line0 + 1;
+		v->pos0 = y0;             v->npos = y1 - y0;
+		c->line0 = y0 >> 1;       c->nlines = ((y1 - 1) >> 1) - c->line0 + 1;
+		c->pos0 = x0 >> 1;        c->npos = ((x1 - 1) >> 1) - c->pos0 + 1;
+	} else {
+		h->line0 = y0; h->nlines = y1 - y0 + 1; h->pos0 = x0; h->npos = x1 - x0;
+		v->line0 = x0; v->nlines = x1 - x0 + 1; v->pos0 = y0; v->npos = y1 - y0;
+		c->line0 = 0;  c->nlines = 0;           c->pos0 = 0;  c->npos = 0;
+	}
+	h->base = 0;
+	v->base = h->base + (size_t)h->nlines * (size_t)h->npos;
+	c->base = v->base + (size_t)v->nlines * (size_t)v->npos;
+	st->count = c->base + (size_t)c->nlines * (size_t)c->npos;
+}
+
+void fa_sample_owner(flipaa_primary primary, const flipaa_rect *win, const fa_ref *r, int *ox, int *oy)
+{
+	int m = primary == FLIPAA_PRIMARY_FLIPTRI ? 2 : 1;
+	switch (r->cls) {
+	case FA_CLASS_H:
+		*ox = r->pos;
+		*oy = clampi(m * r->line, win->y0, win->y1 - 1);
+		break;
+	case FA_CLASS_V:
+		*ox = clampi(m * r->line, win->x0, win->x1 - 1);
+		*oy = r->pos;
+		break;
+	default:
+		*ox = clampi(2 * r->pos, win->x0, win->x1 - 1);
+		*oy = clampi(2 * r->line, win->y0, win->y1 - 1);
+		break;
+	}
+}
+
+/* RGSS-4: the standard 4x rotated grid. */
+static const double rgss_u[4] = { 0.375, 0.875, 0.125, 0.625 };
+static const double rgss_v[4] = { 0.125, 0.375, 0.625, 0.875 };
+
+/* N-rooks-16: the standard 16x positions, in sixteenths (x and y are each a
+ * permutation of 0..15).  We add half a cell (1/32) to both axes: as listed
+ * the points average to 15/32, not 1/2, which would shift every refined
+ * pixel by 1/32 px, and two of them lie on the pixel edge where FLIPTRI
+ * already has samples ((0, 8/16) is FLIPTRI's left-edge point). */
+static const unsigned char nrooks_x16[16] = { 9, 7, 5, 12, 3, 10, 13, 11, 6, 8, 4, 2, 0, 15, 14, 1 };
+static const unsigned char nrooks_y16[16] = { 9, 5, 10, 7, 6, 13, 11, 3, 14, 1, 2, 12, 8, 4, 15, 0 };
+
+int fa_refine_points(flipaa_refine refine, int i, int j, double *u, double *v, double *stratum)
+{
+	int n, s;
+	if (refine == FLIPAA_REFINE_RGSS4) {
+		n = 4;
+		for (s = 0; s < 4; s++) {
+			u[s] = rgss_u[s];
+			v[s] = rgss_v[s];
+		}
+		*stratum = 0.25;
+	} else if (refine == FLIPAA_REFINE_NROOKS16) {
+		n = 16;
+		for (s = 0; s < 16; s++) {
+			u[s] = (nrooks_x16[s] + 0.5) / 16.0;
+			v[s] = (nrooks_y16[s] + 0.5) / 16.0;
+		}
+		*stratum = 1.0 / 16.0;
+	} else {
+		*stratum = 0.0;
+		return 0;
+	}
+	for (s = 0; s < n; s++) {
+		if (i & 1)
+			u[s] = 1.0 - u[s];
+		if (j & 1)
+			v[s] = 1.0 - v[s];
+	}
+	return n;
+}
+
+double fa_jitter_hash(int i, int j, int level, int s, int axis)
+{
+	/* A 64-bit mix (splitmix64 finaliser constants) of the sample's name:
+	 * the same position always gets the same offset, whatever the tiling. */
+	uint64_t h = (uint64_t)(uint32_t)i * 0x9E3779B97F4A7C15ull;
+	h ^= (uint64_t)(uint32_t)j * 0xC2B2AE3D27D4EB4Full;
+	h ^= (uint64_t)(level * 64 + s * 2 + axis) * 0x165667B19E3779F9ull;
+	h ^= h >> 30;
+	h *= 0xBF58476D1CE4E5B9ull;
+	h ^= h >> 27;
+	h *= 0x94D049BB133111EBull;
+	h ^= h >> 31;
+	return (double)(h >> 11) * (1.0 / 9007199254740992.0);
+}
+
+int flipaa_primary_points(flipaa_primary primary, int i, int j, double u[4], double v[4])
+{
+	fa_ref refs[4];
+	int n, s;
+	if (primary != FLIPAA_PRIMARY_FLIPTRI && primary != FLIPAA_PRIMARY_FLIPQUAD)
+		return 0;
+	n = fa_pixel_refs(primary, i, j, refs);
+	for (s = 0; s < n; s++) {
+		double x, y;
+		fa_sample_position(primary, &refs[s], &x, &y);
+		u[s] = x - i + 0.5;
+		v[s] = y - j + 0.5;
+	}
+	return n;
+}
+
+int flipaa_refine_points(flipaa_refine refine, int i, int j, double u[16], double v[16])
+{
+	double stratum;
+	return fa_refine_points(refine, i, j, u, v, &stratum);
+}
+
+uint64_t flipaa_unique_primary_samples(flipaa_primary primary, const flipaa_rect *window)
+{
+	fa_store st;
+	if (!window || window->x1 <= window->x0 || window->y1 <= window->y0)
+		return 0;
+	if (primary != FLIPAA_PRIMARY_FLIPTRI && primary != FLIPAA_PRIMARY_FLIPQUAD)
+		return 0;
+	fa_store_ranges(primary, window, &st);
+	return st.count;
+}
