@@ -236,9 +236,12 @@ def run_povray(povray, scene, args, width, height, out, threads=2, depth=8, time
     out = os.path.abspath(out)
     os.makedirs(os.path.dirname(out), exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="flipaa-render-") as cwd:
-        cmd = [povray, "+I" + scene.path, "+L" + INCLUDE_DIR] + scene.options + COMMON_ARGS
+        # later options win: the scene's manifest options may override the
+        # thread count (scenes that are deterministic only single-threaded)
+        cmd = [povray, "+I" + scene.path, "+L" + INCLUDE_DIR] + COMMON_ARGS
         cmd += ["+W%d" % width, "+H%d" % height, "+WT%d" % threads,
-                "+FN%s" % ("16" if depth == 16 else ""), "+O" + out] + list(args)
+                "+FN%s" % ("16" if depth == 16 else ""), "+O" + out]
+        cmd += scene.options + list(args)
         r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True,
                            timeout=timeout, env=_povray_env(cwd))
         text = r.stdout + r.stderr
@@ -407,3 +410,46 @@ def fmt(v, spec):
     if isinstance(v, float) and math.isinf(v):
         return "inf"
     return format(v, spec)
+
+
+def measure(povray, scene, width, height, methods, imgdir, ref, rounds=3, threads=2,
+            depth=8, progress=True):
+    """Render methods [(id, args)] of scene back to back, rounds times, with
+    +AM0 first in each round; return one row per method: rays/px, median
+    trace CPU and wall ratio to +AM0, error against ref, image path."""
+    os.makedirs(imgdir, exist_ok=True)
+    allm = [("am0", ["-A"])] + [m for m in methods if m[0] != "am0"]
+    per = {mid: {"cpu": [], "wall": [], "st": None, "png": None, "stable": True}
+           for mid, _ in allm}
+    for rnd in range(rounds):
+        base = None
+        for mid, margs in allm:
+            png = os.path.join(imgdir, "%s.png" % mid if rnd == 0 else "%s.round%d.png" % (mid, rnd))
+            st = run_povray(povray, scene, margs, width, height, png, threads=threads, depth=depth)
+            if mid == "am0":
+                base = st
+            p = per[mid]
+            if base["trace_cpu"] and st["trace_cpu"] is not None:
+                p["cpu"].append(st["trace_cpu"] / base["trace_cpu"])
+            if base["trace_wall"] and st["trace_wall"] is not None:
+                p["wall"].append(st["trace_wall"] / base["trace_wall"])
+            if rnd == 0:
+                p["st"], p["png"] = st, png
+            else:
+                p["stable"] = p["stable"] and images_identical(png, p["png"])
+                os.remove(png)
+            if progress:
+                log("[round %d/%d] %s %dx%d %-14s %.2f rays/px, trace %.3f s CPU"
+                    % (rnd + 1, rounds, scene.name, width, height, mid,
+                       st["rays_per_pixel"] or float("nan"), st["trace_cpu"] or float("nan")))
+    rows = []
+    for mid, margs in allm:
+        p = per[mid]
+        row = {"scene": scene.name, "size": "%dx%d" % (width, height), "method": mid,
+               "args": " ".join(margs), "rays_per_pixel": p["st"]["rays_per_pixel"],
+               "cpu_ratio": median(p["cpu"]), "wall_ratio": median(p["wall"]),
+               "stable": p["stable"], "png": p["png"], "stats": p["st"]}
+        if ref:
+            row.update(compare(p["png"], ref, depth))
+        rows.append(row)
+    return rows
