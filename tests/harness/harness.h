@@ -1,0 +1,143 @@
+// harness.h - shared declarations of the flipaa-render test harness.
+//
+// Copyright (C) 2026 the flipaa authors.
+// SPDX-License-Identifier: AGPL-3.0-or-later
+//
+// The harness renders images through libflipaa with a trace callback that
+// either reads a dense no-AA render ("field playback", DESIGN.md section 5)
+// or evaluates an analytic shading function, and scores the result against
+// a reference with OpenImageIO.
+#ifndef FLIPAA_HARNESS_H
+#define FLIPAA_HARNESS_H
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "flipaa.h"
+
+namespace harness {
+
+// A linear RGB float image, row-major, 3 floats per pixel.
+struct Image {
+	int width = 0, height = 0;
+	std::vector<float> rgb;
+	Image() = default;
+	Image(int w, int h) : width(w), height(h), rgb(size_t(w) * size_t(h) * 3, 0.0f) {}
+	float *at(int i, int j) { return &rgb[(size_t(j) * size_t(width) + size_t(i)) * 3]; }
+	const float *at(int i, int j) const { return &rgb[(size_t(j) * size_t(width) + size_t(i)) * 3]; }
+};
+
+// Something that answers "what colour is seen at trace position (x, y)".
+// Trace coordinates as in flipaa.h: pixel (i, j) is centred on (i, j) and
+// covers [i-0.5, i+0.5] x [j-0.5, j+0.5].  Must be thread safe.
+class Source {
+public:
+	virtual ~Source() = default;
+	virtual void sample(double x, double y, float rgb[3]) const = 0;
+	// Short name for the result table.
+	virtual std::string name() const = 0;
+	int width = 0, height = 0; // target image size
+};
+
+// ---- dense field playback (field.cpp) ----
+class FieldSource : public Source {
+public:
+	// Loads an EXR (or any OIIO-readable float image) of (S*W) x (S*H).
+	// Returns nullptr and sets err on failure.
+	static std::unique_ptr<FieldSource> load(const std::string &path, int scale,
+	                                         std::string &err);
+	void sample(double x, double y, float rgb[3]) const override;
+	std::string name() const override { return label; }
+	// The shifted box reference of DESIGN.md section 5: trapezoid weights
+	// 1/2, 1, ..., 1, 1/2 over the (S+1)^2 dense points of each pixel,
+	// indices clamped at the field border.
+	Image reference() const;
+	uint64_t rounded() const { return nrounded.load(); }
+	void reset_rounded() { nrounded = 0; }
+
+	int scale = 1;
+	int dense_w = 0, dense_h = 0;
+	std::vector<float> dense; // dense_w * dense_h * 3
+	std::string label;
+
+private:
+	int index(double pos, int limit) const;
+	mutable std::atomic<uint64_t> nrounded{0};
+};
+
+// ---- analytic scenes (scenes.cpp) ----
+// Names of the analytic scenes, in table order.
+const std::vector<std::string> &scene_names();
+// nullptr if the name is unknown.
+std::unique_ptr<Source> make_scene(const std::string &name, int width, int height);
+// Brute-force reference: 64x64 stratified samples per pixel, each jittered
+// inside its stratum by a fixed-seed hash.  Cached as EXR in cache_dir (if
+// not empty) under a name keyed by scene, size and sample count.
+Image scene_reference(const Source &scene, const std::string &scene_name,
+                      const std::string &cache_dir, int threads, bool verbose);
+// Version of the scene definitions; part of the cache key.
+constexpr int kSceneVersion = 1;
+constexpr int kReferenceGrid = 64;
+
+// ---- integer hash used for jitter (scenes.cpp) ----
+uint32_t hash4(uint32_t a, uint32_t b, uint32_t c, uint32_t d);
+inline double hash_unit(uint32_t a, uint32_t b, uint32_t c, uint32_t d)
+{
+	return double(hash4(a, b, c, d) >> 8) * (1.0 / 16777216.0);
+}
+
+// ---- rendering (render.cpp) ----
+struct RenderResult {
+	Image image;
+	std::vector<uint8_t> counts; // samples per pixel, width*height
+	uint64_t rays = 0;           // total rays traced
+	uint64_t pixels = 0;
+	uint64_t refined = 0;        // pixels refined (kernel) or 0
+	uint64_t escalated = 0;
+	double threshold = -1.0;     // kernel threshold (metric units), -1 if none
+	flipaa_stats stats{};
+	double seconds = 0.0;
+	std::string error;           // empty on success
+	std::string check_failures;  // kernel bookkeeping inconsistencies, empty if none
+};
+
+// Anchors: "noaa" (centre sample), "grid10" (3x3 stratum centres + the
+// centre, equal weights, like POV-Ray +AM1 +A0.0 +R3 without jitter),
+// "rooks8" (the standard 8x rotated/N-rooks MSAA positions).
+const std::vector<std::string> &anchor_names();
+bool is_anchor(const std::string &name);
+RenderResult render_anchor(const Source &src, const std::string &anchor, int threads);
+
+struct KernelOptions {
+	flipaa_config cfg{};
+	int threads = 1;
+	int tile = 32;
+};
+RenderResult render_kernel(const Source &src, const KernelOptions &opt);
+
+// ---- scoring and output (metrics.cpp) ----
+// Errors are computed on the display encoding POV-Ray writes by default to
+// PNG: linear working-space value clamped to [0,1], raised to 1/2.2 and
+// quantised to 8 bits.  RMSE/PSNR/max are over all three channels (units of
+// full scale, 1.0 = 255/255); the shares count pixels where any channel is
+// off by more than 2/255 (resp. 8/255).  The linear metrics (clamped [0,1],
+// not quantised) are given alongside.
+struct Metrics {
+	double rmse = 0, psnr = 0, maxerr = 0;
+	double share2 = 0, share8 = 0;           // fraction of pixels
+	double lin_rmse = 0, lin_psnr = 0, lin_maxerr = 0;
+};
+constexpr double kDisplayGamma = 2.2;
+Metrics score(const Image &img, const Image &ref);
+
+bool write_image(const Image &img, const std::string &path, std::string &err);
+bool write_counts(const std::vector<uint8_t> &counts, int w, int h,
+                  const std::string &path, std::string &err);
+bool read_image(const std::string &path, Image &img, std::string &err);
+
+} // namespace harness
+
+#endif
