@@ -42,7 +42,7 @@ import OpenImageIO as oiio  # noqa: E402
 from OpenImageIO import ImageBufAlgo  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-TOP_SRCDIR = os.path.abspath(os.environ.get("top_srcdir") or os.path.join(HERE, "..", ".."))
+TOP_SRCDIR = os.path.abspath(os.path.join(HERE, "..", ".."))
 SCENES_DIR = os.path.join(TOP_SRCDIR, "povray-scenes")
 MANIFEST = os.path.join(SCENES_DIR, "manifest")
 EXAMPLES_DIR = os.environ.get("POVRAY_EXAMPLES", "/usr/share/povray-3.7/scenes")
