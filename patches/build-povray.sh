@@ -1,0 +1,222 @@
+#!/bin/sh
+# build-povray.sh - build POV-Ray 3.7 (Debian's source package) with the
+# flipaa patch series, linked statically against libflipaa.
+#
+# Usage: build-povray.sh --srcdir TOP_SRCDIR --builddir TOP_BUILDDIR
+#
+# Steps (each one skipped when its result is already there):
+#   1. install missing build dependencies with apt-get (only when root);
+#   2. fetch the source package povray 1:3.7.0.10-2 from the Debian archive
+#      into a cache outside the clone and check its pinned sha256 sums;
+#   3. extract it (dpkg-source applies Debian's own patches) into
+#      TOP_BUILDDIR/build/povray/povray-3.7.0.10, apply patches/series with
+#      patch -p1, copy libflipaa into the tree, run unix/prebuild.sh and
+#      configure (redone whenever the series, a patch or this script change);
+#   4. make, through ccache with a cache directory outside the clone;
+#   5. write TOP_BUILDDIR/build/povray/bin/povray, a wrapper that runs the
+#      binary from the tree with Debian's include files.
+#
+# Nothing in the configured tree names the clone's path: libflipaa is copied
+# to flipaa/ inside the POV-Ray tree and configure is given that relative
+# directory, and CCACHE_BASEDIR makes the compiler cache ignore the tree's
+# location, so a fresh clone elsewhere rebuilds from the cache.
+#
+# Environment:
+#   XDG_CACHE_HOME        cache root (default ~/.cache); files go to .../flipaa
+#   FLIPAA_CCACHE_DIR     ccache directory (default <cache root>/flipaa/ccache)
+#   FLIPAA_JOBS           make -j value (default 2)
+#   FLIPAA_DEBIAN_MIRROR  archive URL (default: from apt's sources, else
+#                         http://deb.debian.org/debian)
+
+set -eu
+
+srcdir=
+builddir=
+while [ $# -gt 0 ]; do
+	case "$1" in
+		--srcdir) srcdir=$2; shift 2 ;;
+		--builddir) builddir=$2; shift 2 ;;
+		-h|--help) sed -n '2,30p' "$0"; exit 0 ;;
+		*) echo "build-povray.sh: unknown argument '$1'" >&2; exit 2 ;;
+	esac
+done
+[ -n "$srcdir" ] || srcdir=$(cd "$(dirname "$0")/.." && pwd)
+[ -n "$builddir" ] || builddir=$srcdir
+srcdir=$(cd "$srcdir" && pwd)
+builddir=$(cd "$builddir" && pwd)
+
+pkg_version=3.7.0.10
+deb_revision=2
+dsc=povray_${pkg_version}-${deb_revision}.dsc
+orig=povray_${pkg_version}.orig.tar.gz
+debtar=povray_${pkg_version}-${deb_revision}.debian.tar.xz
+sha_dsc=5273a9a9c37483a69abf50cbb0eb46622938cd690ad04cd623644ec0cb62b260
+sha_orig=7bee83d9296b98b7956eb94210cf30aa5c1bbeada8ef6b93bb52228bbc83abff
+sha_debtar=4e1a7e7fc3de9a64682ea1f437ea779e24ad3bfa067d9ca86870b4787bc9a177
+
+cache=${XDG_CACHE_HOME:-$HOME/.cache}/flipaa
+srccache=$cache/src
+ccache_dir=${FLIPAA_CCACHE_DIR:-$cache/ccache}
+jobs=${FLIPAA_JOBS:-2}
+
+out=$builddir/build/povray
+tree=$out/povray-$pkg_version
+patchdir=$srcdir/patches
+
+compiled_by="flipaa patch series (patches/build-povray.sh)"
+configure_args="--disable-optimiz --without-libsdl --without-x --with-boost-thread=boost_thread --with-libflipaa=flipaa"
+configure_cxxflags=-O2
+
+say() { echo "build-povray: $*"; }
+die() { echo "build-povray: error: $*" >&2; exit 1; }
+
+# ---------------------------------------------------------------------------
+# 1. build dependencies
+# ---------------------------------------------------------------------------
+deps="g++ make autoconf automake pkg-config libboost-thread-dev libpng-dev
+zlib1g-dev libjpeg-dev libtiff-dev libopenexr-dev ccache dpkg-dev patch curl
+povray-includes"
+
+if command -v dpkg-query >/dev/null 2>&1; then
+	missing=
+	for p in $deps; do
+		if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+			missing="$missing $p"
+		fi
+	done
+	if [ -n "$missing" ]; then
+		if [ "$(id -u)" = 0 ]; then
+			say "installing:$missing"
+			export DEBIAN_FRONTEND=noninteractive
+			# shellcheck disable=SC2086
+			apt-get install -y --no-install-recommends $missing ||
+				{ apt-get update && apt-get install -y --no-install-recommends $missing; } ||
+				die "apt-get could not install:$missing"
+		else
+			die "missing build dependencies (run as root to install them):$missing"
+		fi
+	fi
+fi
+
+# ---------------------------------------------------------------------------
+# 2. the source package, cached outside the clone
+# ---------------------------------------------------------------------------
+check_sha() { # file sha
+	[ -f "$1" ] && [ "$(sha256sum "$1" | cut -d' ' -f1)" = "$2" ]
+}
+
+mirror=${FLIPAA_DEBIAN_MIRROR:-}
+if [ -z "$mirror" ] && [ -f /etc/apt/sources.list.d/debian.sources ]; then
+	mirror=$(sed -n 's/^URIs:[[:space:]]*\([^[:space:]]*\).*/\1/p' /etc/apt/sources.list.d/debian.sources |
+		grep -v security | head -n 1)
+fi
+[ -n "$mirror" ] || mirror=http://deb.debian.org/debian
+
+mkdir -p "$srccache"
+for f in "$dsc:$sha_dsc" "$orig:$sha_orig" "$debtar:$sha_debtar"; do
+	name=${f%%:*}
+	sha=${f#*:}
+	if ! check_sha "$srccache/$name" "$sha"; then
+		say "downloading $name"
+		rm -f "$srccache/$name.part"
+		curl -fsSL --retry 3 -o "$srccache/$name.part" "$mirror/pool/main/p/povray/$name" ||
+			die "cannot download $mirror/pool/main/p/povray/$name"
+		check_sha "$srccache/$name.part" "$sha" || die "sha256 mismatch for $name"
+		mv "$srccache/$name.part" "$srccache/$name"
+	fi
+done
+
+# ---------------------------------------------------------------------------
+# 3. extract, patch, prebuild, configure
+# ---------------------------------------------------------------------------
+series=$patchdir/series
+[ -f "$series" ] || die "no $series"
+patches=$(sed -e 's/#.*//' -e '/^[[:space:]]*$/d' "$series")
+
+stamp=$( {
+	echo "$pkg_version-$deb_revision $configure_args $configure_cxxflags $compiled_by"
+	cat "$0" "$series"
+	for p in $patches; do cat "$patchdir/$p"; done
+} | sha256sum | cut -d' ' -f1)
+
+if [ ! -f "$tree/.flipaa-stamp" ] || [ "$(cat "$tree/.flipaa-stamp")" != "$stamp" ]; then
+	say "extracting povray $pkg_version-$deb_revision into $tree"
+	rm -rf "$tree"
+	mkdir -p "$out"
+	dpkg-source -x "$srccache/$dsc" "$tree" >"$out/extract.log" 2>&1 ||
+		{ cat "$out/extract.log" >&2; die "dpkg-source -x failed"; }
+	for p in $patches; do
+		say "applying $p"
+		patch -d "$tree" -p1 --forward --batch --no-backup-if-mismatch -i "$patchdir/$p" >/dev/null ||
+			die "patch $p does not apply"
+	done
+	fresh_tree=yes
+else
+	fresh_tree=no
+fi
+
+# libflipaa: header and static library at a fixed place inside the tree
+lib=$builddir/src/.libs/libflipaa.a
+header=$srcdir/src/flipaa.h
+[ -f "$lib" ] || die "$lib not found: build libflipaa first (make)"
+mkdir -p "$tree/flipaa/include" "$tree/flipaa/lib"
+if ! cmp -s "$header" "$tree/flipaa/include/flipaa.h"; then
+	cp "$header" "$tree/flipaa/include/flipaa.h"
+fi
+if ! cmp -s "$lib" "$tree/flipaa/lib/libflipaa.a"; then
+	cp "$lib" "$tree/flipaa/lib/libflipaa.a"
+	rm -f "$tree/unix/povray"   # make does not know the binary depends on it
+fi
+
+if command -v ccache >/dev/null 2>&1; then
+	cxx="ccache g++"
+	mkdir -p "$ccache_dir"
+	CCACHE_DIR=$ccache_dir
+	CCACHE_BASEDIR=$tree
+	CCACHE_NOHASHDIR=1
+	export CCACHE_DIR CCACHE_BASEDIR CCACHE_NOHASHDIR
+else
+	cxx=g++
+fi
+
+if [ "$fresh_tree" = yes ] || [ ! -f "$tree/Makefile" ]; then
+	say "prebuild.sh"
+	(cd "$tree/unix" && ./prebuild.sh) >"$out/prebuild.log" 2>&1 ||
+		{ tail -n 30 "$out/prebuild.log" >&2; die "prebuild.sh failed"; }
+	say "configure"
+	# shellcheck disable=SC2086
+	(cd "$tree" && ./configure $configure_args CXX="$cxx" CXXFLAGS="$configure_cxxflags" \
+		COMPILED_BY="$compiled_by") >"$out/configure.log" 2>&1 ||
+		{ tail -n 30 "$out/configure.log" >&2; die "configure failed (see $out/configure.log)"; }
+	echo "$stamp" >"$tree/.flipaa-stamp"
+fi
+
+# ---------------------------------------------------------------------------
+# 4. make
+# ---------------------------------------------------------------------------
+say "make -j$jobs"
+make -C "$tree" -j"$jobs" >"$out/make.log" 2>&1 ||
+	{ grep -E 'error|Error' "$out/make.log" | head -n 40 >&2; die "make failed (see $out/make.log)"; }
+
+# ---------------------------------------------------------------------------
+# 5. wrapper: run from the tree, with Debian's include files, never reading
+#    the tree's generated ./povray.ini or a user's INI file
+# ---------------------------------------------------------------------------
+mkdir -p "$out/bin" "$out/etc"
+cat >"$out/etc/povray.ini" <<'EOF'
+; INI file of the flipaa build of POV-Ray (build/povray/bin/povray)
+Library_Path=/usr/share/povray-3.7/include
+EOF
+cat >"$out/bin/povray" <<'EOF'
+#!/bin/sh
+# Runs the flipaa build of POV-Ray from its build tree (generated by
+# patches/build-povray.sh).  POVINI defaults to the tree's own INI file,
+# which adds Debian's include files to the library path.
+here=$(cd "$(dirname "$0")" && pwd)
+POVINI=${POVINI:-$here/../etc/povray.ini}
+export POVINI
+exec "$here/../povray-3.7.0.10/unix/povray" "$@"
+EOF
+chmod +x "$out/bin/povray"
+
+say "done: $out/bin/povray"
