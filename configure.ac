@@ -27,7 +27,7 @@ case "$host_cpu" in
   x86_64|i?86) have_x86=yes ;;
 esac
 AM_CONDITIONAL([HAVE_X86], [test "x$have_x86" = xyes])
-AS_IF([test "x$have_x86" = xyes], [AC_DEFINE([FLIPAA_HAVE_X86], [1], [Build the SSE kernels])])
+AS_IF([test "x$have_x86" = xyes], [FLIPAA_CFLAGS="$FLIPAA_CFLAGS -DFLIPAA_HAVE_X86=1"])
 
 AC_ARG_ENABLE([sanitizers],
   [AS_HELP_STRING([--enable-sanitizers], [build with AddressSanitizer and UndefinedBehaviorSanitizer])],

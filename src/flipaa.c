@@ -729,20 +729,29 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 		return FLIPAA_ERROR_STATE;
 
 	/* Decisions per aligned 2x2 block need the block mates' gradients;
-	 * NEIGHBOUR needs the next samples along each edge line. */
-	dec = *tile;
-	if (cfg->flags & FLIPAA_FLAG_BLOCK2X2) {
-		dec.x0 = imax(dec.x0 & ~1, frame->win.x0);
-		dec.y0 = imax(dec.y0 & ~1, frame->win.y0);
-		dec.x1 = imin((dec.x1 + 1) & ~1, frame->win.x1);
-		dec.y1 = imin((dec.y1 + 1) & ~1, frame->win.y1);
-	}
-	need = dec;
-	if (cfg->flags & FLIPAA_FLAG_NEIGHBOUR) {
-		need.x0 = imax(need.x0 - 1, frame->win.x0);
-		need.y0 = imax(need.y0 - 1, frame->win.y0);
-		need.x1 = imin(need.x1 + 1, frame->win.x1);
-		need.y1 = imin(need.y1 + 1, frame->win.y1);
+	 * NEIGHBOUR needs the next samples along each edge line.  One-pass
+	 * modes look beyond the window (the image is the bound), so a partial
+	 * render decides exactly like the full one; frame mode only has the
+	 * window's samples. */
+	{
+		flipaa_rect bound = frame->win;
+		if (one_pass) {
+			bound.x0 = 0; bound.y0 = 0; bound.x1 = frame->width; bound.y1 = frame->height;
+		}
+		dec = *tile;
+		if (cfg->flags & FLIPAA_FLAG_BLOCK2X2) {
+			dec.x0 = imax(dec.x0 & ~1, bound.x0);
+			dec.y0 = imax(dec.y0 & ~1, bound.y0);
+			dec.x1 = imin((dec.x1 + 1) & ~1, bound.x1);
+			dec.y1 = imin((dec.y1 + 1) & ~1, bound.y1);
+		}
+		need = dec;
+		if (cfg->flags & FLIPAA_FLAG_NEIGHBOUR) {
+			need.x0 = imax(need.x0 - 1, bound.x0);
+			need.y0 = imax(need.y0 - 1, bound.y0);
+			need.x1 = imin(need.x1 + 1, bound.x1);
+			need.y1 = imin(need.y1 + 1, bound.y1);
+		}
 	}
 	dw = dec.x1 - dec.x0;
 	dh = dec.y1 - dec.y0;

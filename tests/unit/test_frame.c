@@ -1,0 +1,541 @@
+/*
+ * test_frame.c - frames and tiles: every sample traced once, identical
+ * images for any tiling, thread count and partial render, thresholds,
+ * non-finite samples, bad input, allocation failure and abort.
+ *
+ * Copyright (C) 2026 the flipaa authors.
+ * SPDX-License-Identifier: AGPL-3.0-or-later
+ */
+#include "testutil.h"
+
+#include <pthread.h>
+#include <stdatomic.h>
+
+/* ---- every unique sample traced exactly once per frame ------------------ */
+typedef struct rec {
+	tu_scene sc;
+	int64_t *keys;
+	size_t n, cap;
+	pthread_mutex_t lock;
+} rec;
+
+static int rec_trace(const flipaa_trace_args *a)
+{
+	rec *r = (rec *)a->user;
+	int l;
+	pthread_mutex_lock(&r->lock);
+	for (l = 0; l < 4; l++) {
+		if (!a->valid[l])
+			continue;
+		if (a->kind == FLIPAA_RAYS_PRIMARY && r->n < r->cap)
+			r->keys[r->n++] = ((int64_t)llround(a->x[l] * 4.0) + 8) * 1000003 + (int64_t)llround(a->y[l] * 4.0) + 8;
+	}
+	pthread_mutex_unlock(&r->lock);
+	if (a->active < 1 || a->active > 4)
+		tu_failures++;
+	return tu_trace(&(flipaa_trace_args){ a->valid, a->x, a->y, a->r, a->g, a->b, a->f, a->t, a->kind, a->active, &r->sc });
+}
+
+static int cmp_i64(const void *a, const void *b)
+{
+	int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
+	return x < y ? -1 : x > y;
+}
+
+static void traced_once(void)
+{
+	static const int sizes[][2] = { { 1, 1 }, { 1, 7 }, { 7, 1 }, { 3, 5 }, { 8, 8 }, { 13, 9 }, { 32, 32 } };
+	static const flipaa_rect wins[] = { { 0, 0, 37, 29 }, { 1, 3, 30, 20 }, { 5, 2, 6, 3 }, { 2, 2, 4, 9 } };
+	int prim, si, wi;
+	for (prim = 0; prim < 2; prim++)
+		for (wi = 0; wi < 4; wi++)
+			for (si = 0; si < 7; si++) {
+				flipaa_config cfg;
+				rec r;
+				float *img = malloc(37 * 29 * 5 * sizeof(float));
+				size_t q;
+				uint64_t uniq = flipaa_unique_primary_samples((flipaa_primary)prim, &wins[wi]);
+				flipaa_stats stats = { 0 };
+				flipaa_config_preset(&cfg, prim ? FLIPAA_PRESET_PAPER_QUAD : FLIPAA_PRESET_PAPER_TRI);
+				memset(&r, 0, sizeof r);
+				r.cap = 4 * 37 * 29;
+				r.keys = malloc(r.cap * sizeof *r.keys);
+				pthread_mutex_init(&r.lock, NULL);
+				CHECK_STATUS(tu_render(&cfg, 37, 29, &wins[wi], sizes[si][0], sizes[si][1], rec_trace, &r,
+				                       img, NULL, &stats, NULL), FLIPAA_OK);
+				/* only presample rays are primary in frame mode */
+				CHECK(stats.primary_rays == uniq);
+				CHECK(r.n == uniq);
+				qsort(r.keys, r.n, sizeof *r.keys, cmp_i64);
+				for (q = 1; q < r.n; q++)
+					if (r.keys[q] == r.keys[q - 1]) {
+						fprintf(stderr, "sample traced twice (prim %d win %d tiles %dx%d)\n",
+						        prim, wi, sizes[si][0], sizes[si][1]);
+						tu_failures++;
+						break;
+					}
+				pthread_mutex_destroy(&r.lock);
+				free(r.keys);
+				free(img);
+			}
+}
+
+/* ---- identical images for any tiling, thread count and order ------------ */
+typedef struct job {
+	flipaa_frame *f;
+	int w, h, tw, th, ntx, nty, reverse;
+	atomic_int next;
+	float *img;
+	uint8_t *counts;
+	int pass;
+	tu_scene *sc;
+	atomic_int errors;
+} job;
+
+static void *worker(void *arg)
+{
+	job *jb = (job *)arg;
+	int n = jb->ntx * jb->nty, t;
+	while ((t = atomic_fetch_add(&jb->next, 1)) < n) {
+		int tt = jb->reverse ? n - 1 - t : t;
+		int x = (tt % jb->ntx) * jb->tw, y = (tt / jb->ntx) * jb->th;
+		flipaa_rect r = { x, y, x + jb->tw < jb->w ? x + jb->tw : jb->w, y + jb->th < jb->h ? y + jb->th : jb->h };
+		flipaa_status s;
+		if (jb->pass == 1)
+			s = flipaa_presample(jb->f, &r, tu_trace, jb->sc, NULL);
+		else
+			s = flipaa_render_tile(jb->f, &r, tu_trace, jb->sc, jb->img + ((size_t)y * jb->w + x) * 5,
+			                       (size_t)jb->w * 5, jb->counts + (size_t)y * jb->w + x, (size_t)jb->w, NULL);
+		if (s != FLIPAA_OK)
+			atomic_fetch_add(&jb->errors, 1);
+	}
+	return NULL;
+}
+
+static void render_threads(const flipaa_config *cfg, int w, int h, int tw, int th, int threads, int reverse,
+                           tu_scene *sc, float *img, uint8_t *counts, double *thr, double *mean)
+{
+	job jb;
+	pthread_t tid[8];
+	int t, pass;
+	memset(&jb, 0, sizeof jb);
+	CHECK_STATUS(flipaa_frame_create(cfg, w, h, NULL, &jb.f), FLIPAA_OK);
+	jb.w = w; jb.h = h; jb.tw = tw; jb.th = th;
+	jb.ntx = (w + tw - 1) / tw; jb.nty = (h + th - 1) / th;
+	jb.reverse = reverse; jb.img = img; jb.counts = counts; jb.sc = sc;
+	for (pass = cfg->threshold_mode == FLIPAA_THRESHOLD_FRAME ? 1 : 2; pass <= 2; pass++) {
+		jb.pass = pass;
+		atomic_store(&jb.next, 0);
+		for (t = 0; t < threads; t++)
+			pthread_create(&tid[t], NULL, worker, &jb);
+		for (t = 0; t < threads; t++)
+			pthread_join(tid[t], NULL);
+		if (pass == 1)
+			CHECK_STATUS(flipaa_frame_finish_presample(jb.f), FLIPAA_OK);
+	}
+	CHECK(atomic_load(&jb.errors) == 0);
+	CHECK_STATUS(flipaa_frame_threshold(jb.f, thr), FLIPAA_OK);
+	CHECK_STATUS(flipaa_frame_mean(jb.f, mean), FLIPAA_OK);
+	flipaa_frame_destroy(jb.f);
+}
+
+static void tiling_independence(void)
+{
+	static const int tiles[][4] = { /* tw, th, threads, reverse */
+		{ 64, 64, 1, 0 }, { 8, 8, 2, 0 }, { 16, 16, 4, 1 }, { 5, 7, 3, 0 }, { 1, 3, 2, 1 }, { 32, 32, 2, 1 }
+	};
+	const int w = 61, h = 47;
+	int preset, mode, t;
+	tu_scene sc = { 1, 5.0 };
+	for (preset = 0; preset < FLIPAA_PRESET_COUNT; preset++)
+		for (mode = 0; mode < 3; mode++) {
+			flipaa_config cfg;
+			float *ref = malloc((size_t)w * h * 5 * sizeof(float));
+			float *img = malloc((size_t)w * h * 5 * sizeof(float));
+			uint8_t *rc = malloc((size_t)w * h), *cc = malloc((size_t)w * h);
+			double thr0, mean0;
+			flipaa_config_preset(&cfg, (flipaa_preset)preset);
+			cfg.threshold_mode = (flipaa_threshold_mode)mode;
+			cfg.jitter = 0.5;
+			cfg.flags |= (preset & 1) ? FLIPAA_FLAG_NEIGHBOUR : 0;
+			render_threads(&cfg, w, h, tiles[0][0], tiles[0][1], tiles[0][2], tiles[0][3], &sc, ref, rc, &thr0, &mean0);
+			for (t = 1; t < 6; t++) {
+				double thr, mean;
+				render_threads(&cfg, w, h, tiles[t][0], tiles[t][1], tiles[t][2], tiles[t][3], &sc, img, cc, &thr, &mean);
+				if (memcmp(ref, img, (size_t)w * h * 5 * sizeof(float)) || memcmp(rc, cc, (size_t)w * h) ||
+				    memcmp(&thr, &thr0, sizeof thr) || memcmp(&mean, &mean0, sizeof mean)) {
+					fprintf(stderr, "preset %d mode %d: tiles %dx%d on %d threads differ from one tile\n",
+					        preset, mode, tiles[t][0], tiles[t][1], tiles[t][2]);
+					tu_failures++;
+				}
+			}
+			free(ref); free(img); free(rc); free(cc);
+		}
+}
+
+/* ---- partial renders: a window of the image gives the same pixels ------- */
+static void partial_renders(void)
+{
+	const int w = 40, h = 30;
+	int preset;
+	tu_scene sc = { 0, 4.0 };
+	for (preset = 0; preset < FLIPAA_PRESET_COUNT; preset++) {
+		flipaa_config cfg;
+		float *full = calloc((size_t)w * h * 5, sizeof(float));
+		float *part = calloc((size_t)w * h * 5, sizeof(float));
+		int strip;
+		flipaa_config_preset(&cfg, (flipaa_preset)preset);
+		cfg.threshold_mode = FLIPAA_THRESHOLD_FIXED;
+		cfg.threshold_fixed = 0.05;
+		cfg.flags = FLIPAA_FLAGS_ALL;
+		CHECK_STATUS(tu_render(&cfg, w, h, NULL, 16, 16, tu_trace, &sc, full, NULL, NULL, NULL), FLIPAA_OK);
+		/* four strips with odd boundaries, each its own frame */
+		for (strip = 0; strip < 4; strip++) {
+			static const int ys[5] = { 0, 7, 15, 22, 30 };
+			flipaa_rect win = { 3 * strip % 2, ys[strip], w, ys[strip + 1] };
+			if (win.x0) {
+				/* and a column split in two for good measure */
+				flipaa_rect left = { 0, ys[strip], 1, ys[strip + 1] };
+				CHECK_STATUS(tu_render(&cfg, w, h, &left, 8, 8, tu_trace, &sc, part, NULL, NULL, NULL), FLIPAA_OK);
+			}
+			CHECK_STATUS(tu_render(&cfg, w, h, &win, 8, 8, tu_trace, &sc, part, NULL, NULL, NULL), FLIPAA_OK);
+		}
+		if (memcmp(full, part, (size_t)w * h * 5 * sizeof(float))) {
+			fprintf(stderr, "preset %d: stitched partial renders differ from the full render\n", preset);
+			tu_failures++;
+		}
+		free(full);
+		free(part);
+	}
+}
+
+/* ---- thresholds --------------------------------------------------------- */
+static int two_tone(const flipaa_trace_args *a)
+{
+	int l;
+	for (l = 0; l < 4; l++) {
+		float v = a->x[l] < 2.0 ? 0.0f : 1.0f;   /* an edge at x = 2 */
+		if (!a->valid[l])
+			continue;
+		a->r[l] = a->g[l] = a->b[l] = v;
+		a->f[l] = a->t[l] = 0.0f;
+	}
+	return 0;
+}
+
+static int flat(const flipaa_trace_args *a)
+{
+	int l;
+	for (l = 0; l < 4; l++) {
+		a->r[l] = 0.25f; a->g[l] = 0.5f; a->b[l] = 0.75f; a->f[l] = 0.0f; a->t[l] = 0.0f;
+	}
+	return 0;
+}
+
+static void thresholds(void)
+{
+	flipaa_config cfg;
+	flipaa_stats st;
+	float img[8 * 4 * 5];
+	double t;
+	flipaa_config_preset(&cfg, FLIPAA_PRESET_PAPER_TRI);
+	cfg.gamma = 1.0;
+	cfg.threshold_mode = FLIPAA_THRESHOLD_FIXED;
+	/* 0 vs 1 in r, g and b: the SUM gradient is exactly 3.0 */
+	cfg.threshold_fixed = 3.0;
+	memset(&st, 0, sizeof st);
+	CHECK_STATUS(tu_render(&cfg, 8, 4, NULL, 8, 4, two_tone, NULL, img, NULL, &st, &t), FLIPAA_OK);
+	CHECK(st.pixels_refined == 0);   /* equal is not "exceeds" */
+	cfg.threshold_fixed = 3.0 - 1.0 / 65535;
+	memset(&st, 0, sizeof st);
+	CHECK_STATUS(tu_render(&cfg, 8, 4, NULL, 8, 4, two_tone, NULL, img, NULL, &st, &t), FLIPAA_OK);
+	CHECK(st.pixels_refined == 4);   /* the column of pixels the edge crosses (x = 1.5..2.5) */
+	/* flat frame: mean 0, nothing refines, with or without a floor */
+	cfg.threshold_mode = FLIPAA_THRESHOLD_FRAME;
+	cfg.threshold_floor = 0.0;
+	memset(&st, 0, sizeof st);
+	CHECK_STATUS(tu_render(&cfg, 8, 4, NULL, 3, 3, flat, NULL, img, NULL, &st, &t), FLIPAA_OK);
+	CHECK(st.pixels_refined == 0 && t == 0.0);
+	CHECK(img[0] == 0.25f && img[1] == 0.5f && img[2] == 0.75f);
+	/* the floor and the cap clamp the frame mean */
+	cfg.threshold_floor = 0.5;
+	CHECK_STATUS(tu_render(&cfg, 8, 4, NULL, 3, 3, flat, NULL, img, NULL, NULL, &t), FLIPAA_OK);
+	CHECK(t == 0.5);
+	cfg.threshold_floor = 0.0;
+	cfg.threshold_cap = 0.01;
+	CHECK_STATUS(tu_render(&cfg, 8, 4, NULL, 3, 3, two_tone, NULL, img, NULL, NULL, &t), FLIPAA_OK);
+	CHECK(t == 0.01);
+	/* previous-frame mode: first frame uses threshold_fixed, then the mean */
+	{
+		flipaa_frame *f;
+		double m;
+		flipaa_rect all = { 0, 0, 8, 4 };
+		cfg.threshold_cap = 4.0;
+		cfg.threshold_mode = FLIPAA_THRESHOLD_PREVIOUS;
+		cfg.threshold_fixed = 0.2;
+		CHECK_STATUS(flipaa_frame_create(&cfg, 8, 4, NULL, &f), FLIPAA_OK);
+		CHECK_STATUS(flipaa_frame_threshold(f, &t), FLIPAA_OK);
+		CHECK(t == 0.2);
+		CHECK_STATUS(flipaa_frame_mean(f, &m), FLIPAA_ERROR_STATE);
+		CHECK_STATUS(flipaa_render_tile(f, &all, two_tone, NULL, img, 40, NULL, 0, NULL), FLIPAA_OK);
+		CHECK_STATUS(flipaa_frame_mean(f, &m), FLIPAA_OK);
+		/* 4 edge pixels of 32 each have 2 of 3 gradients at 3.0 */
+		CHECK(fabs(m - 4.0 * 2.0 * 3.0 / (32.0 * 3.0)) < 1e-12);
+		CHECK_STATUS(flipaa_frame_set_previous_mean(f, m), FLIPAA_OK);
+		CHECK_STATUS(flipaa_frame_threshold(f, &t), FLIPAA_OK);
+		CHECK(t == m);
+		CHECK_STATUS(flipaa_frame_set_previous_mean(f, NAN), FLIPAA_ERROR_THRESHOLD);
+		flipaa_frame_destroy(f);
+	}
+}
+
+/* ---- non-finite samples -------------------------------------------------- */
+static int nan_at_origin(const flipaa_trace_args *a)
+{
+	int l;
+	for (l = 0; l < 4; l++) {
+		/* pixel (0,0)'s top-edge sample, which no other pixel uses */
+		int bad = a->kind == FLIPAA_RAYS_PRIMARY && a->x[l] == 0.0 && a->y[l] == -0.5;
+		float v = 0.5f;
+		a->r[l] = bad ? NAN : v;
+		a->g[l] = bad ? INFINITY : v;
+		a->b[l] = v;
+		a->f[l] = a->t[l] = 0.0f;
+	}
+	return 0;
+}
+
+static int all_nan(const flipaa_trace_args *a)
+{
+	int l;
+	for (l = 0; l < 4; l++) {
+		a->r[l] = a->g[l] = a->b[l] = NAN;
+		a->f[l] = a->t[l] = 0.0f;
+	}
+	return 0;
+}
+
+static void nonfinite(void)
+{
+	flipaa_config cfg;
+	flipaa_stats st;
+	float img[4 * 4 * 5];
+	uint8_t counts[16];
+	int p;
+	flipaa_config_preset(&cfg, FLIPAA_PRESET_PAPER_TRI);
+	memset(&st, 0, sizeof st);
+	CHECK_STATUS(tu_render(&cfg, 4, 4, NULL, 4, 4, nan_at_origin, NULL, img, counts, &st, NULL), FLIPAA_OK);
+	CHECK(st.nonfinite_samples == 1);
+	/* the bad sample forces refinement of its pixel, is left out of the
+	 * average, and does not move the mean (the frame is otherwise flat) */
+	CHECK(st.pixels_refined == 1);
+	CHECK(counts[0] == 2 + 4);
+	for (p = 0; p < 16 * 5; p++)
+		CHECK(isfinite(img[p]));
+	CHECK(img[0] == 0.5f && img[1] == 0.5f);
+	/* every sample bad: the pixel is black (0), never NaN */
+	memset(&st, 0, sizeof st);
+	CHECK_STATUS(tu_render(&cfg, 4, 4, NULL, 2, 2, all_nan, NULL, img, counts, &st, NULL), FLIPAA_OK);
+	for (p = 0; p < 16 * 5; p++)
+		CHECK(img[p] == 0.0f);
+	CHECK(counts[5] == 0);
+	CHECK(st.pixels_refined == 16);
+}
+
+/* ---- bad input ----------------------------------------------------------- */
+static void fail_free(void *opaque, void *p);
+static void bad_input(void)
+{
+	flipaa_config cfg, c;
+	flipaa_frame *f = (flipaa_frame *)&cfg;
+	flipaa_preset pr;
+	flipaa_rect r;
+	float img[64 * 5];
+	int s;
+	CHECK_STATUS(flipaa_config_preset(NULL, FLIPAA_PRESET_FAST), FLIPAA_ERROR_NULL);
+	CHECK_STATUS(flipaa_config_preset(&cfg, (flipaa_preset)4), FLIPAA_ERROR_PRESET);
+	CHECK_STATUS(flipaa_config_preset(&cfg, (flipaa_preset)-1), FLIPAA_ERROR_PRESET);
+	CHECK_STATUS(flipaa_preset_from_name("nope", &pr), FLIPAA_ERROR_PRESET);
+	CHECK_STATUS(flipaa_preset_from_name(NULL, &pr), FLIPAA_ERROR_NULL);
+	CHECK_STATUS(flipaa_preset_from_name("high", &pr), FLIPAA_OK);
+	CHECK(pr == FLIPAA_PRESET_HIGH);
+	CHECK(flipaa_preset_name((flipaa_preset)9) == NULL);
+	CHECK_STATUS(flipaa_config_preset(&cfg, FLIPAA_PRESET_FAST), FLIPAA_OK);
+	CHECK_STATUS(flipaa_frame_create(&cfg, 8, 8, NULL, NULL), FLIPAA_ERROR_NULL);
+	CHECK_STATUS(flipaa_frame_create(NULL, 8, 8, NULL, &f), FLIPAA_ERROR_NULL);
+	CHECK(f == NULL);
+	CHECK_STATUS(flipaa_frame_create(&cfg, 0, 8, NULL, &f), FLIPAA_ERROR_SIZE);
+	CHECK_STATUS(flipaa_frame_create(&cfg, 8, -3, NULL, &f), FLIPAA_ERROR_SIZE);
+	CHECK_STATUS(flipaa_frame_create(&cfg, FLIPAA_MAX_DIM + 1, 8, NULL, &f), FLIPAA_ERROR_SIZE);
+	r = (flipaa_rect){ 2, 2, 2, 5 };
+	CHECK_STATUS(flipaa_frame_create(&cfg, 8, 8, &r, &f), FLIPAA_ERROR_RECT);
+	r = (flipaa_rect){ 2, 2, 9, 5 };
+	CHECK_STATUS(flipaa_frame_create(&cfg, 8, 8, &r, &f), FLIPAA_ERROR_RECT);
+	r = (flipaa_rect){ -1, 0, 3, 5 };
+	CHECK_STATUS(flipaa_frame_create(&cfg, 8, 8, &r, &f), FLIPAA_ERROR_RECT);
+#define BAD(field, value, want) do { c = cfg; c.field = value; CHECK_STATUS(flipaa_config_check(&c), want); \
+		CHECK_STATUS(flipaa_frame_create(&c, 8, 8, NULL, &f), want); } while (0)
+	BAD(primary, (flipaa_primary)2, FLIPAA_ERROR_OPTION);
+	BAD(refine, (flipaa_refine)3, FLIPAA_ERROR_OPTION);
+	BAD(escalate, FLIPAA_REFINE_RGSS4, FLIPAA_ERROR_OPTION);         /* same as refine */
+	BAD(threshold_mode, (flipaa_threshold_mode)3, FLIPAA_ERROR_OPTION);
+	BAD(metric, (flipaa_metric)3, FLIPAA_ERROR_OPTION);
+	BAD(flags, 0x80u, FLIPAA_ERROR_OPTION);
+	BAD(isa, (flipaa_isa)9, FLIPAA_ERROR_OPTION);
+	BAD(threshold_scale, 0.0, FLIPAA_ERROR_THRESHOLD);
+	BAD(threshold_scale, NAN, FLIPAA_ERROR_THRESHOLD);
+	BAD(threshold_scale, 1e9, FLIPAA_ERROR_THRESHOLD);
+	BAD(threshold_floor, -0.1, FLIPAA_ERROR_THRESHOLD);
+	BAD(threshold_cap, NAN, FLIPAA_ERROR_THRESHOLD);
+	BAD(threshold_fixed, 4.5, FLIPAA_ERROR_THRESHOLD);
+	BAD(threshold_fixed, -1.0, FLIPAA_ERROR_THRESHOLD);
+	BAD(escalate_scale, INFINITY, FLIPAA_ERROR_THRESHOLD);
+	BAD(gamma, 0.0, FLIPAA_ERROR_GAMMA);
+	BAD(gamma, NAN, FLIPAA_ERROR_GAMMA);
+	BAD(jitter, 1.5, FLIPAA_ERROR_JITTER);
+	BAD(jitter, -0.01, FLIPAA_ERROR_JITTER);
+	BAD(allocator.free, fail_free, FLIPAA_ERROR_OPTION);              /* half an allocator */
+#undef BAD
+	c = cfg;
+	c.refine = FLIPAA_REFINE_NONE;
+	c.escalate = FLIPAA_REFINE_NROOKS16;
+	CHECK_STATUS(flipaa_config_check(&c), FLIPAA_ERROR_OPTION);
+	/* calls out of order and bad tiles */
+	CHECK_STATUS(flipaa_frame_create(&cfg, 8, 8, NULL, &f), FLIPAA_OK);
+	r = (flipaa_rect){ 0, 0, 8, 8 };
+	CHECK_STATUS(flipaa_render_tile(f, &r, tu_trace, &(tu_scene){ 0, 3 }, img, 40, NULL, 0, NULL), FLIPAA_ERROR_STATE);
+	CHECK_STATUS(flipaa_frame_finish_presample(f), FLIPAA_OK);
+	CHECK_STATUS(flipaa_frame_finish_presample(f), FLIPAA_ERROR_STATE);
+	CHECK_STATUS(flipaa_presample(f, &r, tu_trace, NULL, NULL), FLIPAA_ERROR_STATE);
+	CHECK_STATUS(flipaa_render_tile(f, &r, tu_trace, NULL, img, 39, NULL, 0, NULL), FLIPAA_ERROR_STRIDE);
+	CHECK_STATUS(flipaa_render_tile(f, &r, tu_trace, NULL, img, 40, (uint8_t *)img, 7, NULL), FLIPAA_ERROR_STRIDE);
+	CHECK_STATUS(flipaa_render_tile(f, &r, NULL, NULL, img, 40, NULL, 0, NULL), FLIPAA_ERROR_NULL);
+	CHECK_STATUS(flipaa_render_tile(f, &r, tu_trace, NULL, NULL, 40, NULL, 0, NULL), FLIPAA_ERROR_NULL);
+	r = (flipaa_rect){ 4, 4, 9, 8 };
+	CHECK_STATUS(flipaa_render_tile(f, &r, tu_trace, NULL, img, 40, NULL, 0, NULL), FLIPAA_ERROR_RECT);
+	r = (flipaa_rect){ 4, 4, 4, 8 };
+	CHECK_STATUS(flipaa_render_tile(f, &r, tu_trace, NULL, img, 40, NULL, 0, NULL), FLIPAA_ERROR_RECT);
+	CHECK_STATUS(flipaa_frame_set_previous_mean(f, 0.1), FLIPAA_ERROR_STATE);
+	flipaa_frame_destroy(f);
+	flipaa_frame_destroy(NULL);
+	cfg.threshold_mode = FLIPAA_THRESHOLD_FIXED;
+	CHECK_STATUS(flipaa_frame_create(&cfg, 8, 8, NULL, &f), FLIPAA_OK);
+	r = (flipaa_rect){ 0, 0, 8, 8 };
+	CHECK_STATUS(flipaa_presample(f, &r, tu_trace, NULL, NULL), FLIPAA_ERROR_STATE);
+	CHECK_STATUS(flipaa_frame_finish_presample(f), FLIPAA_ERROR_STATE);
+	flipaa_frame_destroy(f);
+	for (s = 0; s <= 13; s++)
+		CHECK(strcmp(flipaa_status_string((flipaa_status)s), "unknown status") != 0);
+	CHECK(strcmp(flipaa_status_string((flipaa_status)14), "unknown status") == 0);
+	CHECK(strcmp(flipaa_status_string((flipaa_status)-1), "unknown status") == 0);
+}
+
+/* ---- allocation failure and abort ---------------------------------------- */
+typedef struct failing { int left, live; } failing;
+
+static void *fail_alloc(void *opaque, size_t size)
+{
+	failing *fl = (failing *)opaque;
+	void *p;
+	if (fl->left-- <= 0)
+		return NULL;
+	p = malloc(size);
+	if (p)
+		fl->live++;
+	return p;
+}
+
+static void fail_free(void *opaque, void *p)
+{
+	((failing *)opaque)->live--;
+	free(p);
+}
+
+static int abort_after(const flipaa_trace_args *a)
+{
+	int *left = (int *)a->user;
+	int l;
+	for (l = 0; l < 4; l++) {
+		a->r[l] = a->g[l] = a->b[l] = (float)(a->x[l] * 0.01);
+		a->f[l] = a->t[l] = 0.0f;
+	}
+	return --*left < 0;
+}
+
+static void faults(void)
+{
+	int mode, n;
+	for (mode = 0; mode < 3; mode++)
+		for (n = 0; n < 6; n++) {
+			flipaa_config cfg;
+			failing fl = { n, 0 };
+			float img[16 * 16 * 5];
+			flipaa_status st;
+			flipaa_config_preset(&cfg, FLIPAA_PRESET_FAST);
+			cfg.threshold_mode = (flipaa_threshold_mode)mode;
+			cfg.allocator.alloc = fail_alloc;
+			cfg.allocator.free = fail_free;
+			cfg.allocator.opaque = &fl;
+			st = tu_render(&cfg, 16, 16, NULL, 8, 8, tu_trace, &(tu_scene){ 0, 3 }, img, NULL, NULL, NULL);
+			CHECK(st == FLIPAA_OK || st == FLIPAA_ERROR_NOMEM);
+			CHECK(fl.live == 0);   /* nothing leaks on any failure path */
+		}
+	for (mode = 0; mode < 3; mode++)
+		for (n = 0; n < 40; n += 7) {
+			flipaa_config cfg;
+			float img[16 * 16 * 5];
+			int left = n;
+			flipaa_status st;
+			flipaa_config_preset(&cfg, FLIPAA_PRESET_HIGH);
+			cfg.threshold_mode = (flipaa_threshold_mode)mode;
+			cfg.threshold_fixed = 0.0;
+			st = tu_render(&cfg, 16, 16, NULL, 8, 8, abort_after, &left, img, NULL, NULL, NULL);
+			CHECK(st == FLIPAA_ERROR_ABORTED);
+		}
+}
+
+/* ---- statistics and the sample-count map agree ---------------------------- */
+static void counting(void)
+{
+	int preset;
+	for (preset = 0; preset < FLIPAA_PRESET_COUNT; preset++) {
+		flipaa_config cfg;
+		flipaa_stats st;
+		float *img = malloc(50 * 30 * 5 * sizeof(float));
+		uint8_t counts[50 * 30];
+		uint64_t sum = 0;
+		int p, k;
+		flipaa_config_preset(&cfg, (flipaa_preset)preset);
+		k = cfg.primary == FLIPAA_PRIMARY_FLIPTRI ? 3 : 4;
+		memset(&st, 0, sizeof st);
+		CHECK_STATUS(tu_render(&cfg, 50, 30, NULL, 16, 16, tu_trace, &(tu_scene){ 0, 3 }, img, counts, &st, NULL), FLIPAA_OK);
+		for (p = 0; p < 50 * 30; p++)
+			sum += counts[p];
+		CHECK(sum == (uint64_t)k * 50 * 30 + st.refine_rays + st.escalate_rays);
+		CHECK(st.pixels == 50 * 30);
+		CHECK(st.refine_rays == st.pixels_refined * (cfg.refine == FLIPAA_REFINE_RGSS4 ? 4 : 16));
+		CHECK(st.pixels_refined > 0);
+		if (preset == FLIPAA_PRESET_PAPER_TRI || preset == FLIPAA_PRESET_PAPER_QUAD)
+			CHECK(st.pixels_refined < st.pixels);
+		CHECK(st.active_lanes == st.primary_rays + st.refine_rays + st.escalate_rays);
+		printf("%-10s 50x30: %.3f rays/px, %.1f%% refined, %.1f%% escalated, lanes %.1f%%\n",
+		       flipaa_preset_name((flipaa_preset)preset),
+		       (double)(st.primary_rays + st.refine_rays + st.escalate_rays) / st.pixels,
+		       100.0 * st.pixels_refined / st.pixels, 100.0 * st.pixels_escalated / st.pixels,
+		       100.0 * st.active_lanes / (4.0 * st.packets));
+		free(img);
+	}
+}
+
+int main(void)
+{
+	traced_once();
+	tiling_independence();
+	partial_renders();
+	thresholds();
+	nonfinite();
+	bad_input();
+	faults();
+	counting();
+	TU_DONE();
+}

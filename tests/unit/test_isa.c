@@ -1,0 +1,152 @@
+/*
+ * test_isa.c - the SSE kernels give the scalar reference's bits.
+ *
+ * Copyright (C) 2026 the flipaa authors.
+ * SPDX-License-Identifier: AGPL-3.0-or-later
+ *
+ * Two levels: the per-ISA kernels on painted inputs (every size 0..37, so
+ * the vector bodies and the scalar tails both run; encoded values at 0 and
+ * 65535; colours NaN, +-Inf, 1e30, negative, denormal, -0), and whole frames
+ * of every preset and metric rendered with each ISA.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include "testutil.h"
+#include "flipaa_impl.h"
+
+static uint64_t rng = 88172645463325252ull;
+static uint32_t next_u32(void)
+{
+	rng ^= rng << 13;
+	rng ^= rng >> 7;
+	rng ^= rng << 17;
+	return (uint32_t)(rng >> 16);
+}
+
+static float paint_float(void)
+{
+	static const float specials[] = { 0.0f, -0.0f, 1.0f, 1e30f, -1e30f, 1e-40f, -1e-42f, -0.5f, 1e3f };
+	uint32_t r = next_u32();
+	switch (r % 16) {
+	case 0: return NAN;
+	case 1: return (r & 32) ? INFINITY : -INFINITY;
+	case 2: case 3: return specials[(r >> 8) % 9];
+	default: return (float)((r >> 8) & 0xffff) / 65536.0f * 2.0f - 0.25f;
+	}
+}
+
+static uint16_t paint_u16(void)
+{
+	uint32_t r = next_u32();
+	switch (r % 8) {
+	case 0: return 0;
+	case 1: return 65535;
+	default: return (uint16_t)(r >> 8);
+	}
+}
+
+static void kernel_level(const fa_kernels *ref, const fa_kernels *k)
+{
+	int n, kk, m, trial;
+	for (trial = 0; trial < 20; trial++)
+		for (n = 0; n <= 37; n++)
+			for (kk = 3; kk <= 4; kk++) {
+				uint16_t e[16 * 40];
+				uint32_t g1[40], s1[40], g2[40], s2[40];
+				float c[20 * 40], rs[5 * 40], cnt[40], o1[40 * 5], o2[40 * 5];
+				fa_resolve_job rj;
+				int q;
+				for (q = 0; q < 16 * 40; q++)
+					e[q] = paint_u16();
+				for (m = 0; m < 3; m++) {
+					fa_grad_job gj = { n, kk, 40, (flipaa_metric)m, e, g1, s1 };
+					fa_grad_job gk = { n, kk, 40, (flipaa_metric)m, e, g2, s2 };
+					ref->gradients(&gj);
+					k->gradients(&gk);
+					if (memcmp(g1, g2, (size_t)n * 4) || memcmp(s1, s2, (size_t)n * 4)) {
+						fprintf(stderr, "isa %d gradients differ: n %d k %d metric %d\n", (int)k->isa, n, kk, m);
+						tu_failures++;
+					}
+				}
+				for (q = 0; q < 20 * 40; q++)
+					c[q] = paint_float();
+				for (q = 0; q < 5 * 40; q++)
+					rs[q] = paint_float();
+				for (q = 0; q < 40; q++)
+					cnt[q] = (float)(next_u32() % 24);
+				rj.n = n; rj.k = kk; rj.stride = 40; rj.c = c; rj.rsum = rs; rj.count = cnt;
+				rj.out_pixel_stride = 5;
+				memset(o1, 0x5a, sizeof o1);
+				memset(o2, 0x5a, sizeof o2);
+				rj.out = o1;
+				ref->resolve(&rj);
+				rj.out = o2;
+				k->resolve(&rj);
+				if (memcmp(o1, o2, sizeof o1)) {
+					fprintf(stderr, "isa %d resolve differs: n %d k %d\n", (int)k->isa, n, kk);
+					tu_failures++;
+				}
+			}
+}
+
+static void frame_level(flipaa_isa isa)
+{
+	const int w = 45, h = 33;
+	int preset, metric, tr;
+	tu_scene sc = { 1, 4.0 };
+	for (preset = 0; preset < FLIPAA_PRESET_COUNT; preset++)
+		for (metric = 0; metric < 3; metric++)
+			for (tr = 0; tr < 2; tr++) {
+				flipaa_config cfg;
+				float *a = malloc((size_t)w * h * 5 * 4), *b = malloc((size_t)w * h * 5 * 4);
+				uint8_t ca[45 * 33], cb[45 * 33];
+				double ta, tb;
+				flipaa_stats sa = { 0 }, sb = { 0 };
+				flipaa_config_preset(&cfg, (flipaa_preset)preset);
+				cfg.metric = (flipaa_metric)metric;
+				cfg.use_transmit = tr;
+				cfg.flags = FLIPAA_FLAGS_ALL;
+				cfg.isa = FLIPAA_ISA_SCALAR;
+				CHECK_STATUS(tu_render(&cfg, w, h, NULL, 16, 8, tu_trace, &sc, a, ca, &sa, &ta), FLIPAA_OK);
+				cfg.isa = isa;
+				CHECK_STATUS(tu_render(&cfg, w, h, NULL, 16, 8, tu_trace, &sc, b, cb, &sb, &tb), FLIPAA_OK);
+				if (memcmp(a, b, (size_t)w * h * 5 * 4) || memcmp(ca, cb, sizeof ca) || memcmp(&ta, &tb, sizeof ta) ||
+				    memcmp(&sa, &sb, sizeof sa)) {
+					fprintf(stderr, "isa %d frame differs: preset %d metric %d transmit %d\n", (int)isa, preset, metric, tr);
+					tu_failures++;
+				}
+				free(a);
+				free(b);
+			}
+}
+
+int main(void)
+{
+	const fa_kernels *ref = fa_select_kernels(FLIPAA_ISA_SCALAR);
+	int isa, tested = 0;
+	CHECK(ref && ref->isa == FLIPAA_ISA_SCALAR);
+	for (isa = FLIPAA_ISA_SSE2; isa <= FLIPAA_ISA_SSE41; isa++) {
+		const fa_kernels *k = fa_select_kernels((flipaa_isa)isa);
+		if (!k) {
+			printf("ISA %d not available here\n", isa);
+			continue;
+		}
+		kernel_level(ref, k);
+		frame_level((flipaa_isa)isa);
+		tested++;
+	}
+	{
+		/* the environment override forces the reference for AUTO */
+		flipaa_config cfg;
+		flipaa_frame *f;
+		setenv("FLIPAA_ISA", "scalar", 1);
+		flipaa_config_preset(&cfg, FLIPAA_PRESET_FAST);
+		CHECK_STATUS(flipaa_frame_create(&cfg, 4, 4, NULL, &f), FLIPAA_OK);
+		CHECK(flipaa_frame_isa(f) == FLIPAA_ISA_SCALAR);
+		flipaa_frame_destroy(f);
+		unsetenv("FLIPAA_ISA");
+	}
+	printf("compared %d SIMD ISA(s) with the scalar reference\n", tested);
+	if (tested == 0 && !tu_failures)
+		return 77;
+	TU_DONE();
+}

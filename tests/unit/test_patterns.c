@@ -1,0 +1,146 @@
+/*
+ * test_patterns.c - golden sample positions, sharing and unique counts.
+ *
+ * Copyright (C) 2026 the flipaa authors.
+ * SPDX-License-Identifier: AGPL-3.0-or-later
+ */
+#include "testutil.h"
+
+/* Is (u, v) among the n points? (exact: all golden values are dyadic) */
+static int has_point(int n, const double *u, const double *v, double pu, double pv)
+{
+	int s;
+	for (s = 0; s < n; s++)
+		if (u[s] == pu && v[s] == pv)
+			return 1;
+	return 0;
+}
+
+static void golden_positions(void)
+{
+	double u[16], v[16];
+	const double a = FLIPAA_FLIPQUAD_A;
+	/* FLIPTRI even/even: top-edge midpoint, left-edge midpoint, corner */
+	CHECK(flipaa_primary_points(FLIPAA_PRIMARY_FLIPTRI, 0, 0, u, v) == 3);
+	CHECK(has_point(3, u, v, 0.5, 0.0) && has_point(3, u, v, 0.0, 0.5) && has_point(3, u, v, 1.0, 1.0));
+	/* odd i mirrors x, odd j mirrors y; global parity, so (5, 2) is odd/even */
+	CHECK(flipaa_primary_points(FLIPAA_PRIMARY_FLIPTRI, 5, 2, u, v) == 3);
+	CHECK(has_point(3, u, v, 0.5, 0.0) && has_point(3, u, v, 1.0, 0.5) && has_point(3, u, v, 0.0, 1.0));
+	CHECK(flipaa_primary_points(FLIPAA_PRIMARY_FLIPTRI, 2, 7, u, v) == 3);
+	CHECK(has_point(3, u, v, 0.5, 1.0) && has_point(3, u, v, 0.0, 0.5) && has_point(3, u, v, 1.0, 0.0));
+	CHECK(flipaa_primary_points(FLIPAA_PRIMARY_FLIPTRI, 3, 3, u, v) == 3);
+	CHECK(has_point(3, u, v, 0.5, 1.0) && has_point(3, u, v, 1.0, 0.5) && has_point(3, u, v, 0.0, 0.0));
+	/* FLIPQUAD even/even: T = (a,0), R = (1,a), B = (1-a,1), L = (0,1-a) */
+	CHECK(a == 0.25);
+	CHECK(flipaa_primary_points(FLIPAA_PRIMARY_FLIPQUAD, 0, 0, u, v) == 4);
+	CHECK(has_point(4, u, v, a, 0.0) && has_point(4, u, v, 1.0, a) &&
+	      has_point(4, u, v, 1.0 - a, 1.0) && has_point(4, u, v, 0.0, 1.0 - a));
+	CHECK(flipaa_primary_points(FLIPAA_PRIMARY_FLIPQUAD, 1, 1, u, v) == 4);
+	CHECK(has_point(4, u, v, 1.0 - a, 1.0) && has_point(4, u, v, 0.0, 1.0 - a) &&
+	      has_point(4, u, v, a, 0.0) && has_point(4, u, v, 1.0, a));
+	/* RGSS-4, even/even and mirrored */
+	CHECK(flipaa_refine_points(FLIPAA_REFINE_RGSS4, 0, 0, u, v) == 4);
+	CHECK(has_point(4, u, v, 0.375, 0.125) && has_point(4, u, v, 0.875, 0.375) &&
+	      has_point(4, u, v, 0.125, 0.625) && has_point(4, u, v, 0.625, 0.875));
+	CHECK(flipaa_refine_points(FLIPAA_REFINE_RGSS4, 1, 0, u, v) == 4);
+	CHECK(has_point(4, u, v, 0.625, 0.125) && has_point(4, u, v, 0.125, 0.375));
+	/* N-rooks-16: the standard positions plus half a cell (see patterns.c) */
+	CHECK(flipaa_refine_points(FLIPAA_REFINE_NROOKS16, 0, 0, u, v) == 16);
+	CHECK(has_point(16, u, v, 0.5625 + 1.0 / 32, 0.5625 + 1.0 / 32));
+	CHECK(has_point(16, u, v, 0.0 + 1.0 / 32, 0.5 + 1.0 / 32));
+	CHECK(has_point(16, u, v, 0.0625 + 1.0 / 32, 0.0 + 1.0 / 32));
+	{
+		/* x and y are each a permutation of the 16 cells, mean exactly 1/2 */
+		int s, seenx[16] = { 0 }, seeny[16] = { 0 };
+		double mu = 0, mv = 0;
+		for (s = 0; s < 16; s++) {
+			seenx[(int)(u[s] * 16)]++;
+			seeny[(int)(v[s] * 16)]++;
+			mu += u[s];
+			mv += v[s];
+		}
+		for (s = 0; s < 16; s++)
+			CHECK(seenx[s] == 1 && seeny[s] == 1);
+		CHECK(mu / 16 == 0.5 && mv / 16 == 0.5);
+	}
+	CHECK(flipaa_primary_points((flipaa_primary)7, 0, 0, u, v) == 0);
+	CHECK(flipaa_refine_points(FLIPAA_REFINE_NONE, 0, 0, u, v) == 0);
+}
+
+static int cmp_i64(const void *a, const void *b)
+{
+	int64_t x = *(const int64_t *)a, y = *(const int64_t *)b;
+	return x < y ? -1 : x > y;
+}
+
+/* Brute force: the number of distinct trace positions the window's pixels
+ * use (positions are multiples of 1/4, so they are exact keys). */
+static uint64_t distinct_positions(flipaa_primary prim, const flipaa_rect *w)
+{
+	size_t n = 0, cap = (size_t)(w->x1 - w->x0) * (size_t)(w->y1 - w->y0) * 4, q;
+	int64_t *keys = malloc(cap * sizeof *keys);
+	uint64_t distinct = 0;
+	int i, j, s;
+	for (j = w->y0; j < w->y1; j++)
+		for (i = w->x0; i < w->x1; i++) {
+			double u[4], v[4];
+			int k = flipaa_primary_points(prim, i, j, u, v);
+			for (s = 0; s < k; s++) {
+				int64_t kx = (int64_t)llround((i - 0.5 + u[s]) * 4.0) + 8;
+				int64_t ky = (int64_t)llround((j - 0.5 + v[s]) * 4.0) + 8;
+				keys[n++] = kx * 1000003 + ky;
+			}
+		}
+	qsort(keys, n, sizeof *keys, cmp_i64);
+	for (q = 0; q < n; q++)
+		if (q == 0 || keys[q] != keys[q - 1])
+			distinct++;
+	free(keys);
+	return distinct;
+}
+
+static void unique_counts(void)
+{
+	int prim, w, h, x0, y0;
+	for (prim = 0; prim < 2; prim++)
+		for (h = 1; h <= 9; h++)
+			for (w = 1; w <= 9; w++)
+				for (y0 = 0; y0 < 2; y0++)
+					for (x0 = 0; x0 < 2; x0++) {
+						flipaa_rect r = { 3 + x0, 5 + y0, 3 + x0 + w, 5 + y0 + h };
+						uint64_t got = flipaa_unique_primary_samples((flipaa_primary)prim, &r);
+						uint64_t want = distinct_positions((flipaa_primary)prim, &r);
+						if (got != want) {
+							fprintf(stderr, "prim %d %dx%d at (%d,%d): %llu unique, brute force %llu\n",
+							        prim, w, h, r.x0, r.y0, (unsigned long long)got, (unsigned long long)want);
+							tu_failures++;
+						}
+					}
+	{
+		/* 1024x768: exactly 1.25 (2.0) per pixel plus one extra boundary
+		 * line along the right and bottom edge */
+		flipaa_rect r = { 0, 0, 1024, 768 };
+		uint64_t tri = flipaa_unique_primary_samples(FLIPAA_PRIMARY_FLIPTRI, &r);
+		uint64_t quad = flipaa_unique_primary_samples(FLIPAA_PRIMARY_FLIPQUAD, &r);
+		CHECK(tri == distinct_positions(FLIPAA_PRIMARY_FLIPTRI, &r));
+		CHECK(quad == distinct_positions(FLIPAA_PRIMARY_FLIPQUAD, &r));
+		CHECK(tri == 1024ull * 768 * 5 / 4 + 1024 + 768);
+		CHECK(quad == 1024ull * 768 * 2 + 1024 + 768);
+		printf("1024x768: FLIPTRI %llu unique samples (%.4f/px), FLIPQUAD %llu (%.4f/px)\n",
+		       (unsigned long long)tri, tri / (1024.0 * 768), (unsigned long long)quad, quad / (1024.0 * 768));
+	}
+	{
+		/* the interior of a large image: a 2x2 block adds exactly 5 (8) */
+		flipaa_rect a = { 0, 0, 512, 512 }, b = { 0, 0, 514, 514 };
+		uint64_t ta = flipaa_unique_primary_samples(FLIPAA_PRIMARY_FLIPTRI, &a);
+		uint64_t tb = flipaa_unique_primary_samples(FLIPAA_PRIMARY_FLIPTRI, &b);
+		CHECK(tb - ta == (514ull * 514 - 512ull * 512) * 5 / 4 + 4);
+	}
+}
+
+int main(void)
+{
+	golden_positions();
+	unique_counts();
+	TU_DONE();
+}
