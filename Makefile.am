@@ -23,6 +23,7 @@ include $(srcdir)/src/local.am
 include $(srcdir)/tests/unit.am
 include $(srcdir)/tests/harness.am
 include $(srcdir)/tests/fuzz.am
+include $(srcdir)/tests/bench.am
 include $(srcdir)/patches/povray.am
 include $(srcdir)/povray-scenes/corpus.am
 
