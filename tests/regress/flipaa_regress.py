@@ -203,6 +203,10 @@ _TIME_RE = re.compile(r"^\s*(\w[\w ]*?) Time:\s+(\d+) hours\s+(\d+) minutes\s+(\
 _PIX_RE = re.compile(r"^Pixels:\s+(\d+)\s+Samples:\s+(\d+)\s+Smpls/Pxl:\s+([\d.]+)", re.M)
 _METHOD_RE = re.compile(r"Antialiasing\.+On\s+\(Method (\d+)")
 _AAOFF_RE = re.compile(r"Antialiasing\.+Off")
+# statistics the +AM4 patch adds (patches/0004)
+_AM4_RE = re.compile(r"Adaptive AA \(Method 4\): preset (\S+), threshold \((\w+)\) ([\d.]+|-)")
+_AM4_REFINED_RE = re.compile(r"AA Pixels:\s+(\d+)\s+Refined:\s+(\d+)\s+Share:\s+([\d.]+)%")
+_AM4_RAYS_RE = re.compile(r"Primary:\s+(\d+)\s+Extra:\s+(\d+)\s+Rays/Pxl:\s+([\d.]+)")
 
 
 def parse_stats(text):
@@ -220,6 +224,18 @@ def parse_stats(text):
         st["method"] = int(m.group(1))
     elif _AAOFF_RE.search(text):
         st["method"] = -1
+    m = _AM4_RE.search(text)
+    if m:
+        st["am4_preset"] = m.group(1)
+        st["am4_threshold_mode"] = m.group(2)
+        st["am4_threshold"] = None if m.group(3) == "-" else float(m.group(3))
+    m = _AM4_REFINED_RE.search(text)
+    if m:
+        st["am4_refined_share"] = float(m.group(3)) / 100.0
+    m = _AM4_RAYS_RE.search(text)
+    if m:
+        st["am4_primary"], st["am4_extra"] = int(m.group(1)), int(m.group(2))
+        st["am4_rays_per_pixel"] = float(m.group(3))
     for m in _TIME_RE.finditer(text):
         st["times"][m.group(1).strip()] = {"wall": float(m.group(5)),
                                            "threads": int(m.group(6)),
