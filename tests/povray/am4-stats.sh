@@ -1,0 +1,62 @@
+#!/bin/sh
+# The render statistics of +AM4: POV-Ray's Pixels + Samples must equal the
+# kernel's primary + extra rays (every camera ray counted once), the
+# threshold and refinement lines must be there, and in frame mode FLIPTRI
+# must trace close to 1.25 primary rays per pixel (each shared sample once).
+. "${top_srcdir:-$(dirname "$0")/../..}/tests/povray/common.sh"
+
+require_patched
+
+scene=$TEST_SCENES/edges.pov
+
+line_numbers() { # log prefix -> the numbers on the first line starting with prefix
+	grep "^$2" "$1" | head -n 1 | tr -c '0-9.\n' ' '
+}
+
+for run in "paper-tri frame" "fast frame" "high fixed" "fast previous"; do
+	set -- $run
+	preset=$1
+	mode=$2
+	log=$preset-$mode.log
+	if ! render "$POVRAY_FLIPAA" "$log" +I"$scene" +W96 +H72 +FN +Oout.png +A0.3 +AM4 +AP$preset +AT$mode +WT2; then
+		fail "$preset $mode: render failed: $(tail -n 1 "$log")"
+		continue
+	fi
+	set -- $(line_numbers "$log" "Pixels:")
+	pixels=${1:-0}
+	samples=${2:-0}
+	set -- $(line_numbers "$log" "Primary:")
+	primary=${1:-0}
+	extra=${2:-0}
+	set -- $(line_numbers "$log" "AA Pixels:")
+	aapixels=${1:-0}
+	refined=${2:-0}
+	if [ "$pixels" = 0 ] || [ "$primary" = 0 ]; then
+		fail "$preset $mode: statistics lines missing"
+		grep -A8 "^Pixels:" "$log"
+		continue
+	fi
+	if [ $((pixels + samples)) -eq $((primary + extra)) ]; then
+		pass "$preset $mode: Pixels + Samples = $((pixels + samples)) = Primary + Extra"
+	else
+		fail "$preset $mode: Pixels + Samples = $((pixels + samples)), Primary + Extra = $((primary + extra))"
+	fi
+	[ "$aapixels" -eq $((96 * 72)) ] || fail "$preset $mode: AA Pixels $aapixels, expected $((96 * 72))"
+	[ "$refined" -gt 0 ] || fail "$preset $mode: no pixel refined"
+	[ "$refined" -lt "$aapixels" ] || fail "$preset $mode: every pixel refined"
+	grep -q "^Adaptive AA (Method 4): preset $preset, threshold ($mode) [0-9]" "$log" ||
+		fail "$preset $mode: no threshold line"
+	if [ "$mode" = frame ]; then
+		grep -q "of which AA presample" "$log" || fail "$preset $mode: no presample time line"
+	fi
+	if [ "$preset" = paper-tri ] && [ "$mode" = frame ]; then
+		# 1.25 rays per pixel inside; the image border adds a row and a column
+		if [ $((primary * 100)) -ge $((aapixels * 125)) ] && [ $((primary * 100)) -le $((aapixels * 130)) ]; then
+			pass "paper-tri frame: $primary primary rays for $aapixels pixels"
+		else
+			fail "paper-tri frame: $primary primary rays for $aapixels pixels, expected 1.25 to 1.30 per pixel"
+		fi
+	fi
+done
+
+finish

@@ -1,0 +1,103 @@
+#!/bin/sh
+# Bad options must give a clear message and a nonzero exit; degenerate
+# image sizes must render a correct image; nothing may crash.
+. "${top_srcdir:-$(dirname "$0")/../..}/tests/povray/common.sh"
+
+require_patched
+require_tool iinfo "openimageio-tools"
+
+scene=$TEST_SCENES/edges.pov
+
+# reject OPTION-DESCRIPTION EXPECTED-MESSAGE ARGS...
+reject() {
+	_what=$1
+	_msg=$2
+	shift 2
+	render "$POVRAY_FLIPAA" reject.log +I"$scene" +W16 +H12 -F "$@"
+	_rc=$?
+	if [ "$_rc" -eq 0 ]; then
+		fail "$_what: accepted (exit 0)"
+	elif [ "$_rc" -gt 128 ]; then
+		fail "$_what: crashed (exit $_rc)"
+	elif ! grep -q -- "$_msg" reject.log; then
+		fail "$_what: exit $_rc but no message '$_msg'"
+		tail -n 3 reject.log
+	else
+		pass "$_what rejected: $(grep -- "$_msg" reject.log | head -n 1)"
+	fi
+}
+
+am_msg="Sampling_Method (+AM) must be 0, 1, 2 or 4"
+reject "+AM3" "$am_msg" +A +AM3
+reject "+AM5" "$am_msg" +A +AM5
+reject "+AM-1" "$am_msg" +A +AM-1
+reject "+AM3 without +A" "$am_msg" -A +AM3
+printf 'Antialias=on\nSampling_Method=3\n' >am3.ini
+reject "Sampling_Method=3 in an INI file" "$am_msg" am3.ini
+reject "+APbogus" "Antialias_Preset (+AP) must be fast, high, paper-tri or paper-quad" +A +AM4 +APbogus
+reject "+APFAST" "Antialias_Preset (+AP)" +A +AM4 +APFAST
+printf 'Antialias=on\nSampling_Method=4\nAntialias_Preset=nope\n' >preset.ini
+reject "Antialias_Preset=nope in an INI file" "Antialias_Preset (+AP)" preset.ini
+reject "+ATbogus" "Antialias_Threshold_Mode (+AT) must be frame, previous or fixed" +A +AM4 +ATbogus
+
+# every preset and threshold mode is accepted
+for preset in fast high paper-tri paper-quad; do
+	for mode in frame previous fixed; do
+		if render "$POVRAY_FLIPAA" ok.log +I"$scene" +W24 +H18 +FN +Ook.png +A +AM4 +AP$preset +AT$mode; then
+			pass "+AP$preset +AT$mode renders"
+		else
+			fail "+AP$preset +AT$mode: exit $? $(tail -n 1 ok.log)"
+		fi
+	done
+done
+
+# degenerate and odd sizes, with block sizes smaller and larger than the image
+for size in 1x1 1x7 7x1 2x1 1x2 3x3 33x17 17x33 5x64; do
+	w=${size%x*}
+	h=${size#*x}
+	for opts in "+ATframe" "+ATfixed +BS4 +WT2" "+APhigh +ATframe +WT2 +BS5"; do
+		# shellcheck disable=SC2086
+		render "$POVRAY_FLIPAA" size.log +I"$scene" +W$w +H$h +FN +Osize.png +A +AM4 $opts
+		rc=$?
+		if [ "$rc" -ne 0 ]; then
+			fail "${size} $opts: exit $rc $(tail -n 1 size.log)"
+		elif [ "$(image_size size.png)" != "$w $h" ]; then
+			fail "${size} $opts: image is $(image_size size.png)"
+		else
+			pass "${size} $opts renders"
+		fi
+		rm -f size.png
+	done
+done
+
+# a partial render of a single pixel in the middle of the image
+if render "$POVRAY_FLIPAA" one.log +I"$scene" +W33 +H17 +FN +Oone.png +A +AM4 +SC17 +EC17 +SR9 +ER9; then
+	pass "1-pixel render area"
+else
+	fail "1-pixel render area: exit $? $(tail -n 1 one.log)"
+fi
+
+# a user abort (SIGINT) during a long +AM4 render reaches the trace callback
+# as an exception from Cooperate(): it must end the render cleanly, not crash
+"$POVRAY_FLIPAA" -D +I"$scene" +W800 +H600 +FN +Oabort.png +A +AM4 +APhigh +WT1 >abort.log 2>&1 &
+pid=$!
+tries=0
+while ! grep -q "Rendered\|Rendering" abort.log 2>/dev/null && [ $tries -lt 100 ]; do
+	sleep 0.1
+	tries=$((tries + 1))
+done
+sleep 0.5
+kill -INT $pid 2>/dev/null
+wait $pid
+rc=$?
+if [ "$rc" -gt 128 ]; then
+	fail "SIGINT during render: crashed (exit $rc)"
+	tail -n 5 abort.log
+elif grep -qi "cancel\|abort" abort.log; then
+	pass "SIGINT during render ends it cleanly (exit $rc)"
+else
+	fail "SIGINT during render: exit $rc, no cancel message (did the render finish first?)"
+	tail -n 5 abort.log
+fi
+
+finish

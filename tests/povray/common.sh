@@ -1,0 +1,93 @@
+# common.sh - sourced by the tests in tests/povray/.
+#
+# Exit codes (automake): 0 pass, 1 fail, 77 skip, 99 hard error.
+# A test skips when the patched POV-Ray has not been built (make povray),
+# unless FLIPAA_REQUIRE_POVRAY=1, which turns that skip into a hard error.
+# Missing comparison tools (idiff, Debian's povray) always skip.
+#
+# Every render runs in a scratch directory with its own INI file (POVINI),
+# so no ./povray.ini or user INI file changes the result.
+
+set -u
+
+: "${top_srcdir:=$(cd "$(dirname "$0")/../.." && pwd)}"
+: "${top_builddir:=$top_srcdir}"
+
+POVRAY_FLIPAA=${POVRAY_FLIPAA:-$top_builddir/build/povray/bin/povray}
+POVRAY_DEBIAN=${POVRAY_DEBIAN:-/usr/bin/povray}
+POV_INCLUDE=${POV_INCLUDE:-/usr/share/povray-3.7/include}
+POV_SCENES=${POV_SCENES:-/usr/share/povray-3.7/scenes}
+TEST_SCENES=$(cd "$top_srcdir/tests/povray/scenes" && pwd)
+
+test_name=$(basename "$0" .sh)
+failures=0
+
+skip() {
+	echo "SKIP: $test_name: $*"
+	exit 77
+}
+
+hard_error() {
+	echo "ERROR: $test_name: $*"
+	exit 99
+}
+
+fail() {
+	echo "FAIL: $*"
+	failures=$((failures + 1))
+}
+
+pass() {
+	echo "ok: $*"
+}
+
+require_patched() {
+	if [ ! -x "$POVRAY_FLIPAA" ]; then
+		if [ "${FLIPAA_REQUIRE_POVRAY:-}" = 1 ]; then
+			hard_error "patched POV-Ray not found at $POVRAY_FLIPAA (make povray)"
+		fi
+		skip "patched POV-Ray not built (make povray)"
+	fi
+}
+
+require_tool() {
+	command -v "$1" >/dev/null 2>&1 || skip "$1 not installed${2:+ ($2)}"
+}
+
+require_debian_povray() {
+	[ -x "$POVRAY_DEBIAN" ] || skip "Debian's povray not installed at $POVRAY_DEBIAN"
+}
+
+# scratch directory, removed on exit
+scratch=$(mktemp -d "${TMPDIR:-/tmp}/flipaa-povray-test.XXXXXX") || hard_error "mktemp failed"
+trap 'rm -rf "$scratch"' EXIT
+cd "$scratch" || hard_error "cannot cd to $scratch"
+printf 'Library_Path=%s\n' "$POV_INCLUDE" >"$scratch/test.ini"
+POVINI=$scratch/test.ini
+export POVINI
+
+# render BINARY LOG ARGS...: run POV-Ray headless; returns its exit status
+render() {
+	_bin=$1
+	_log=$2
+	shift 2
+	"$_bin" -D "$@" >"$_log" 2>&1
+}
+
+# same_pixels A B: exit 0 if the two images have identical pixels
+same_pixels() {
+	idiff -q -fail 0 -warn 0 "$1" "$2" >/dev/null 2>&1
+}
+
+# image_size FILE: prints "W H"
+image_size() {
+	iinfo "$1" 2>/dev/null | sed -n 's/.*[^0-9]\([0-9][0-9]*\) *x *\([0-9][0-9]*\),.*/\1 \2/p' | head -n 1
+}
+
+finish() {
+	if [ "$failures" -gt 0 ]; then
+		echo "$test_name: $failures failure(s)"
+		exit 1
+	fi
+	exit 0
+}
