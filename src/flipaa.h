@@ -360,6 +360,28 @@ flipaa_status flipaa_frame_set_previous_mean(flipaa_frame *frame, double mean);
 flipaa_status flipaa_frame_mean(const flipaa_frame *frame, double *mean);
 
 /* ------------------------------------------------------------------------- */
+/* Wider reconstruction (the paper's future work)                            */
+/* ------------------------------------------------------------------------- */
+typedef enum flipaa_filter {
+	FLIPAA_FILTER_BOX    = 0, /* each pixel its own samples only (copy) */
+	FLIPAA_FILTER_TENT3  = 1, /* 3x3 separable tent of radius 1.5 px:
+	                             weights 1/5, 3/5, 1/5 per axis */
+	FLIPAA_FILTER_GAUSS3 = 2  /* 3x3 separable Gaussian, sigma 0.5 px:
+	                             weights 0.1065, 0.7870, 0.1065 per axis */
+} flipaa_filter;
+
+/** Filter a box-resolved image (5 floats per pixel, as flipaa_render_tile
+ *  writes it) with a symmetric 3x3 kernel over whole pixels, clamping at
+ *  the image border.  It needs every neighbour's final colour, so it runs
+ *  after the last tile of a frame (a third pass); in and out must not
+ *  overlap; strides are in floats (>= 5 * width).
+ *  @return FLIPAA_OK, FLIPAA_ERROR_NULL, FLIPAA_ERROR_SIZE,
+ *  FLIPAA_ERROR_STRIDE or FLIPAA_ERROR_OPTION (unknown filter). */
+flipaa_status flipaa_filter_image(flipaa_filter filter, int width, int height,
+                                  const float *in, size_t in_stride,
+                                  float *out, size_t out_stride);
+
+/* ------------------------------------------------------------------------- */
 /* Patterns (for tests, tools and documentation)                             */
 /* ------------------------------------------------------------------------- */
 /** The (u, v) points of a pixel's primary pattern, mirrored for its global

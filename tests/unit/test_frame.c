@@ -527,8 +527,36 @@ static void counting(void)
 	}
 }
 
+/* ---- 3x3 reconstruction filters ----------------------------------------- */
+static void filters(void)
+{
+	float in[7 * 5 * 5], out[7 * 5 * 5];
+	int f, p;
+	for (p = 0; p < 7 * 5 * 5; p++)
+		in[p] = 0.25f;
+	for (f = 0; f < 3; f++) {
+		CHECK_STATUS(flipaa_filter_image((flipaa_filter)f, 7, 5, in, 35, out, 35), FLIPAA_OK);
+		for (p = 0; p < 7 * 5 * 5; p++)
+			CHECK(fabsf(out[p] - 0.25f) < 1e-6f);   /* flat stays flat, borders too */
+	}
+	memset(in, 0, sizeof in);
+	in[(2 * 7 + 3) * 5] = 1.0f;                   /* an impulse at (3, 2) */
+	CHECK_STATUS(flipaa_filter_image(FLIPAA_FILTER_TENT3, 7, 5, in, 35, out, 35), FLIPAA_OK);
+	CHECK(fabsf(out[(2 * 7 + 3) * 5] - 0.36f) < 1e-6f);
+	CHECK(out[(2 * 7 + 2) * 5] == out[(2 * 7 + 4) * 5] && out[(1 * 7 + 3) * 5] == out[(3 * 7 + 3) * 5]);
+	CHECK(fabsf(out[(1 * 7 + 2) * 5] - 0.04f) < 1e-6f);
+	CHECK(out[(0 * 7 + 3) * 5] == 0.0f && out[(2 * 7 + 3) * 5 + 1] == 0.0f);
+	CHECK_STATUS(flipaa_filter_image(FLIPAA_FILTER_BOX, 7, 5, in, 35, out, 35), FLIPAA_OK);
+	CHECK(memcmp(in, out, sizeof in) == 0);
+	CHECK_STATUS(flipaa_filter_image((flipaa_filter)3, 7, 5, in, 35, out, 35), FLIPAA_ERROR_OPTION);
+	CHECK_STATUS(flipaa_filter_image(FLIPAA_FILTER_TENT3, 7, 5, NULL, 35, out, 35), FLIPAA_ERROR_NULL);
+	CHECK_STATUS(flipaa_filter_image(FLIPAA_FILTER_TENT3, 0, 5, in, 35, out, 35), FLIPAA_ERROR_SIZE);
+	CHECK_STATUS(flipaa_filter_image(FLIPAA_FILTER_TENT3, 7, 5, in, 34, out, 35), FLIPAA_ERROR_STRIDE);
+}
+
 int main(void)
 {
+	filters();
 	traced_once();
 	tiling_independence();
 	partial_renders();
