@@ -9,8 +9,8 @@
 // index (S*(x+0.5), S*(y+0.5)): a pattern point (u, v) of pixel i lands on
 // S*i + S*u, so u = 1 of pixel i and u = 0 of pixel i+1 read the same dense
 // sample and every pattern is shifted by the same +1/(2S) pixel.  Positions
-// that are not multiples of 1/S are rounded to the nearest dense index and
-// counted.  Indices are clamped to the field.
+// that are not multiples of 1/S are rounded to the nearest dense index (ties
+// to even, so half-lattice points do not all move the same way) and counted.  Indices are clamped to the field.
 #include <cmath>
 
 #include <OpenImageIO/imagebuf.h>
@@ -68,7 +68,7 @@ std::unique_ptr<FieldSource> FieldSource::load(const std::string &path, int scal
 int FieldSource::index(double pos, int limit) const
 {
 	double d = double(scale) * (pos + 0.5);
-	double r = std::floor(d + 0.5);
+	double r = std::nearbyint(d); // ties to even: no systematic shift
 	long k = long(r);
 	if (k < 0)
 		k = 0;
@@ -80,8 +80,7 @@ int FieldSource::index(double pos, int limit) const
 void FieldSource::sample(double x, double y, float rgb[3]) const
 {
 	double dx = double(scale) * (x + 0.5), dy = double(scale) * (y + 0.5);
-	if (std::fabs(dx - std::floor(dx + 0.5)) > 1e-9 ||
-	    std::fabs(dy - std::floor(dy + 0.5)) > 1e-9)
+	if (std::fabs(dx - std::nearbyint(dx)) > 1e-9 || std::fabs(dy - std::nearbyint(dy)) > 1e-9)
 		nrounded.fetch_add(1, std::memory_order_relaxed);
 	int ix = index(x, dense_w), iy = index(y, dense_h);
 	const float *p = &dense[(size_t(iy) * size_t(dense_w) + size_t(ix)) * 3];

@@ -56,6 +56,7 @@ const char *kUsage =
 	"  --ref FILE       write the reference image\n"
 	"  --format table|kv  (default table; kv = one key=value line per row)\n"
 	"  --no-header      omit the table header\n"
+	"  --show-config    print each kernel row's configuration (stderr)\n"
 	"checks (exit status 3 when one fails)\n"
 	"  kernel bookkeeping is always checked: rays seen by the callback against\n"
 	"  flipaa_stats, active lanes, positions inside the image, every pixel\n"
@@ -203,7 +204,7 @@ int main(int argc, char **argv)
 	int fscale = 0, W = 160, H = 120, threads = 1, tile = 32;
 	std::string preset_name = "fast";
 	std::vector<std::string> methods;
-	bool all = false, header = true, check_tiling = false;
+	bool all = false, header = true, check_tiling = false, show_config = false;
 	Overrides ov;
 	if (const char *e = std::getenv("FLIPAA_REF_CACHE"))
 		cache = e;
@@ -279,6 +280,7 @@ int main(int argc, char **argv)
 		else if (a == "--format") format = val();
 		else if (a == "--no-header") header = false;
 		else if (a == "--check-tiling") check_tiling = true;
+		else if (a == "--show-config") show_config = true;
 		else usage_error("unknown option " + a);
 	}
 	if (field.empty() == scene.empty())
@@ -385,6 +387,18 @@ int main(int argc, char **argv)
 			}
 			ko.threads = threads;
 			ko.tile = tile;
+			if (show_config) {
+				const flipaa_config &c = ko.cfg;
+				std::fprintf(stderr,
+				             "config %s: primary=%d refine=%d escalate=%d mode=%d scale=%g "
+				             "floor=%g cap=%g fixed=%g escalate_scale=%g metric=%d "
+				             "transmit=%d gamma=%g jitter=%g flags=0x%x isa=%d\n",
+				             row.method.c_str(), int(c.primary), int(c.refine), int(c.escalate),
+				             int(c.threshold_mode), c.threshold_scale, c.threshold_floor,
+				             c.threshold_cap, c.threshold_fixed, c.escalate_scale,
+				             int(c.metric), c.use_transmit, c.gamma, c.jitter, c.flags,
+				             int(c.isa));
+			}
 			row.res = render_kernel(*src, ko);
 			row.kernel = true;
 			if (row.res.error.empty() && check_tiling) {

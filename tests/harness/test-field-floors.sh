@@ -24,17 +24,17 @@ check_floors <<'FLOORS' || status=$?
 # source method psnr_floor rays_ceiling
 Checkered_plane-80x60-s8 noaa           14.66   1.0200
 Checkered_plane-80x60-s8 grid10         25.42  10.2000
-Checkered_plane-80x60-s8 rooks8         27.57   8.1600
+Checkered_plane-80x60-s8 rooks8         28.08   8.1600
 Checkered_plane-80x60-s8 paper-tri      22.31   2.2789
 Checkered_plane-80x60-s8 paper-quad     25.40   6.3062
 shadows-80x60-s8 noaa           30.71   1.0200
 shadows-80x60-s8 grid10         45.02  10.2000
-shadows-80x60-s8 rooks8         41.90   8.1600
+shadows-80x60-s8 rooks8         41.97   8.1600
 shadows-80x60-s8 paper-tri      42.20   2.1616
 shadows-80x60-s8 paper-quad     47.07   5.9050
 bwstripe-80x60-s8 noaa            6.20   1.0200
 bwstripe-80x60-s8 grid10         20.58  10.2000
-bwstripe-80x60-s8 rooks8         16.72   8.1600
+bwstripe-80x60-s8 rooks8         17.85   8.1600
 bwstripe-80x60-s8 paper-tri      12.86   4.1064
 bwstripe-80x60-s8 paper-quad     16.85  14.4458
 FLOORS
