@@ -144,7 +144,8 @@ flipaa_status flipaa_config_check(const flipaa_config *cfg)
 	    !(cfg->escalate_scale > 0.0 && cfg->escalate_scale <= 1000.0) ||
 	    !in_range(cfg->threshold_floor, 0.0, 4.0) ||
 	    !in_range(cfg->threshold_cap, 0.0, 4.0) ||
-	    !in_range(cfg->threshold_fixed, 0.0, 4.0))
+	    !in_range(cfg->threshold_fixed, 0.0, 4.0) ||
+	    !in_range(cfg->refine_budget, 0.0, 1.0))
 		return FLIPAA_ERROR_THRESHOLD;
 	if (!in_range(cfg->gamma, 0.1, 10.0))
 		return FLIPAA_ERROR_GAMMA;
@@ -915,13 +916,22 @@ done:
 	return status;
 }
 
+/* Budget histogram: FA_HIST_BINS bins of (gradient >> shift), the shift
+ * chosen so the metric's largest gradient fits. */
+#define FA_HIST_BINS 65536u
+static int hist_shift(flipaa_metric m)
+{
+	return m == FLIPAA_METRIC_SUM ? 2 : (m == FLIPAA_METRIC_MAX ? 0 : 9);
+}
+
 flipaa_status flipaa_frame_finish_presample(flipaa_frame *frame)
 {
 	fa_rowbuf rb;
 	unsigned char *mem;
+	uint64_t *hist = NULL;
 	size_t n;
-	uint64_t sum = 0, count = 0;
-	int j, p, pairs;
+	uint64_t sum = 0, count = 0, pixels = 0;
+	int j, p, pairs, shift = hist_shift(frame ? frame->cfg.metric : FLIPAA_METRIC_SUM);
 	double mean;
 	if (!frame)
 		return FLIPAA_ERROR_NULL;
@@ -931,6 +941,14 @@ flipaa_status flipaa_frame_finish_presample(flipaa_frame *frame)
 	mem = (unsigned char *)fa_alloc(&frame->cfg, n * (16 * sizeof(uint16_t) + 1 + 2 * sizeof(uint32_t)) + 64);
 	if (!mem)
 		return FLIPAA_ERROR_NOMEM;
+	if (frame->cfg.refine_budget > 0.0) {
+		hist = (uint64_t *)fa_alloc(&frame->cfg, FA_HIST_BINS * sizeof(uint64_t));
+		if (!hist) {
+			fa_free(&frame->cfg, mem);
+			return FLIPAA_ERROR_NOMEM;
+		}
+		memset(hist, 0, FA_HIST_BINS * sizeof(uint64_t));
+	}
 	rb.n = (int)n;
 	rb.gmax = (uint32_t *)(void *)mem;
 	rb.gsum = rb.gmax + n;
@@ -945,13 +963,42 @@ flipaa_status flipaa_frame_finish_presample(flipaa_frame *frame)
 				continue;
 			sum += rb.gsum[p];
 			count += (uint64_t)pairs;
+			if (hist) {
+				uint32_t g = rb.gmax[p];
+				if (frame->cfg.flags & FLIPAA_FLAG_NEIGHBOUR) {
+					uint32_t gn = neighbour_gradient(frame, &frame->store, frame->win.x0 + p, j);
+					g = gn > g ? gn : g;
+				}
+				g >>= shift;
+				hist[g < FA_HIST_BINS ? g : FA_HIST_BINS - 1]++;
+				pixels++;
+			}
 		}
 	}
 	fa_free(&frame->cfg, mem);
 	atomic_store(&frame->grad_sum, sum);
 	atomic_store(&frame->grad_count, count);
 	mean = count ? ((double)sum / (double)count) / frame->unit : 0.0;
-	set_threshold(frame, clamp_threshold(frame, frame->cfg.threshold_scale * mean));
+	if (hist) {
+		/* walk down from the largest gradients until the budget is used
+		 * up; the bin that crosses it is refined whole (ties cannot be
+		 * split without looking at positions, and leaving a crowded top
+		 * bin unrefined would refine nothing on a frame of hard edges) */
+		uint64_t allowed = (uint64_t)floor(frame->cfg.refine_budget * (double)pixels);
+		uint64_t above = 0;
+		int64_t b = FA_HIST_BINS - 1;
+		double t;
+		while (b > 0 && above < allowed) {
+			above += hist[b];
+			b--;
+		}
+		fa_free(&frame->cfg, hist);
+		/* refine the pixels above bin b */
+		t = (double)((((uint64_t)b + 1) << shift) - 1) / frame->unit;
+		set_threshold(frame, clamp_threshold(frame, t));
+	} else {
+		set_threshold(frame, clamp_threshold(frame, frame->cfg.threshold_scale * mean));
+	}
 	frame->presample_done = 1;
 	return FLIPAA_OK;
 }

@@ -21,7 +21,8 @@
  *   2. Detection.  For each pixel, the gradients between every pair of its
  *      primary samples (3 for FLIPTRI, 6 for FLIPQUAD) are measured on
  *      display-encoded colour (clamped to [0,1] and raised to 1/gamma).
- *   3. Threshold.  The frame's mean gradient times a scale, clamped to
+ *   3. Threshold.  The frame's mean gradient times a scale, or the gradient
+ *      only a given share of pixels exceed (a refinement budget), clamped to
  *      [floor, cap] (cap wins if floor > cap); a fixed user value; or the
  *      previous frame's mean, clamped the same way.
  *   4. Refinement.  Pixels whose largest gradient exceeds the threshold get
@@ -227,6 +228,11 @@ typedef struct flipaa_config {
 	                                  always refined (POV-Ray's +A maps here) */
 	double threshold_fixed;        /* FIXED: the threshold; PREVIOUS: used
 	                                  for the first frame; 0..4 */
+	double refine_budget;          /* FRAME: if > 0, replaces scale x mean by
+	                                  the gradient that only this share of
+	                                  the window's pixels exceed (a quantile,
+	                                  exact), then clamped to [floor, cap];
+	                                  0 = off, else (0, 1] */
 	double escalate_scale;         /* escalate when a refined pixel's sample
 	                                  range exceeds escalate_scale x threshold;
 	                                  0 < escalate_scale <= 1000 */

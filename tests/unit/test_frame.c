@@ -158,6 +158,8 @@ static void tiling_independence(void)
 			cfg.threshold_mode = (flipaa_threshold_mode)mode;
 			cfg.jitter = 0.5;
 			cfg.flags |= (preset & 1) ? FLIPAA_FLAG_NEIGHBOUR : 0;
+			if (preset == FLIPAA_PRESET_FAST || preset == FLIPAA_PRESET_PAPER_QUAD)
+				cfg.refine_budget = 0.1;
 			render_threads(&cfg, w, h, tiles[0][0], tiles[0][1], tiles[0][2], tiles[0][3], &sc, ref, rc, &thr0, &mean0);
 			for (t = 1; t < 6; t++) {
 				double thr, mean;
@@ -265,6 +267,29 @@ static void thresholds(void)
 	cfg.threshold_cap = 0.01;
 	CHECK_STATUS(tu_render(&cfg, 8, 4, NULL, 3, 3, two_tone, NULL, img, NULL, NULL, &t), FLIPAA_OK);
 	CHECK(t == 0.01);
+	/* a refinement budget: the 4 edge pixels tie, so a budget of one pixel
+	 * refines the whole tied bin; a budget of 3/4 refines them and stops */
+	cfg.threshold_cap = 4.0;
+	cfg.refine_budget = 1.0 / 32;
+	memset(&st, 0, sizeof st);
+	CHECK_STATUS(tu_render(&cfg, 8, 4, NULL, 3, 3, two_tone, NULL, img, NULL, &st, &t), FLIPAA_OK);
+	CHECK(st.pixels_refined == 4 && t < 3.0);
+	cfg.refine_budget = 0.75;
+	memset(&st, 0, sizeof st);
+	CHECK_STATUS(tu_render(&cfg, 8, 4, NULL, 3, 3, two_tone, NULL, img, NULL, &st, &t), FLIPAA_OK);
+	CHECK(st.pixels_refined == 4);
+	{
+		/* on a painted frame the refined share is the budget plus at most
+		 * the pixels tied in the crossing bin */
+		float *big = malloc(64 * 48 * 5 * sizeof(float));
+		tu_scene sc = { 0, 5.0 };
+		cfg.refine_budget = 0.2;
+		memset(&st, 0, sizeof st);
+		CHECK_STATUS(tu_render(&cfg, 64, 48, NULL, 16, 16, tu_trace, &sc, big, NULL, &st, &t), FLIPAA_OK);
+		CHECK(st.pixels_refined >= (uint64_t)(0.2 * 64 * 48) && st.pixels_refined <= (uint64_t)(0.21 * 64 * 48));
+		free(big);
+		cfg.refine_budget = 0.0;
+	}
 	/* previous-frame mode: first frame uses threshold_fixed, then the mean */
 	{
 		flipaa_frame *f;
@@ -390,6 +415,8 @@ static void bad_input(void)
 	BAD(threshold_fixed, 4.5, FLIPAA_ERROR_THRESHOLD);
 	BAD(threshold_fixed, -1.0, FLIPAA_ERROR_THRESHOLD);
 	BAD(escalate_scale, INFINITY, FLIPAA_ERROR_THRESHOLD);
+	BAD(refine_budget, 1.5, FLIPAA_ERROR_THRESHOLD);
+	BAD(refine_budget, NAN, FLIPAA_ERROR_THRESHOLD);
 	BAD(gamma, 0.0, FLIPAA_ERROR_GAMMA);
 	BAD(gamma, NAN, FLIPAA_ERROR_GAMMA);
 	BAD(jitter, 1.5, FLIPAA_ERROR_JITTER);
