@@ -145,6 +145,7 @@ if [ ! -f "$tree/.flipaa-stamp" ] || [ "$(cat "$tree/.flipaa-stamp")" != "$stamp
 	mkdir -p "$out"
 	dpkg-source -x "$srccache/$dsc" "$tree" >"$out/extract.log" 2>&1 ||
 		{ cat "$out/extract.log" >&2; die "dpkg-source -x failed"; }
+	rm -f "$out/$orig"   # dpkg-source leaves a copy of the tarball beside the tree
 	for p in $patches; do
 		say "applying $p"
 		patch -d "$tree" -p1 --forward --batch --no-backup-if-mismatch -i "$patchdir/$p" >/dev/null ||

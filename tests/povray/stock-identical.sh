@@ -8,7 +8,7 @@ require_debian_povray
 require_tool idiff "openimageio-tools"
 
 scenes="$TEST_SCENES/edges.pov"
-for s in objects/primitiv.pov textures/patterns/brick.pov gamma/gamma_showcase.pov; do
+for s in objects/primitiv.pov objects/isosurfaces.pov objects/lathe2.pov lights/spotlite.pov; do
 	[ -f "$POV_SCENES/$s" ] && scenes="$scenes $POV_SCENES/$s"
 done
 
