@@ -77,6 +77,7 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 	cfg->threshold_cap = 4.0;
 	cfg->threshold_fixed = 0.3;
 	cfg->escalate_scale = 1.0;
+	cfg->primary_weight = 1.0;
 	cfg->metric = FLIPAA_METRIC_SUM;
 	cfg->use_transmit = 0;
 	cfg->gamma = 2.5;
@@ -145,7 +146,8 @@ flipaa_status flipaa_config_check(const flipaa_config *cfg)
 	    !in_range(cfg->threshold_floor, 0.0, 4.0) ||
 	    !in_range(cfg->threshold_cap, 0.0, 4.0) ||
 	    !in_range(cfg->threshold_fixed, 0.0, 4.0) ||
-	    !in_range(cfg->refine_budget, 0.0, 1.0))
+	    !in_range(cfg->refine_budget, 0.0, 1.0) ||
+	    !in_range(cfg->primary_weight, 0.0, 1.0))
 		return FLIPAA_ERROR_THRESHOLD;
 	if (!in_range(cfg->gamma, 0.1, 10.0))
 		return FLIPAA_ERROR_GAMMA;
@@ -694,6 +696,7 @@ typedef struct fa_scratch {
 	uint8_t *exceed;     /* [decision rect] */
 	float *pc;           /* [4 slots][5 ch][n] primary colours */
 	float *rsum;         /* [5][n] */
+	float *pw;           /* [n] primary weight */
 	float *count;        /* [n] */
 } fa_scratch;
 
@@ -776,7 +779,7 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 		sz[3] = n * sizeof(uint32_t);
 		sz[4] = (size_t)dw * (size_t)dh;
 		sz[5] = 20 * n * sizeof(float);
-		sz[6] = 6 * n * sizeof(float);
+		sz[6] = 7 * n * sizeof(float);
 		sz[7] = one_pass ? local_store.count * sizeof(fa_sample) : 0;
 		bytes = 0;
 		for (q = 0; q < 8; q++)
@@ -798,6 +801,7 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 			FA_TAKE(fa_sample *, local_store.s, 7);
 #undef FA_TAKE
 		sc.count = sc.rsum + 5 * n;
+		sc.pw = sc.count + n;
 	}
 
 	if (one_pass) {
@@ -889,7 +893,13 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 			}
 			for (ch = 0; ch < 5; ch++)
 				sc.rsum[ch * tw + p] = acc1[ch] + acc2[ch];
-			sc.count[p] = (float)(good + accn);
+			if (accn > 0) {
+				sc.pw[p] = (float)cfg->primary_weight;
+				sc.count[p] = (float)good * sc.pw[p] + (float)accn;
+			} else {
+				sc.pw[p] = 1.0f;
+				sc.count[p] = (float)good;
+			}
 			if (counts)
 				counts[(size_t)(j - tile->y0) * counts_stride + p] = (uint8_t)(good + accn);
 		}
@@ -899,6 +909,7 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 		job.c = sc.pc;
 		job.rsum = sc.rsum;
 		job.count = sc.count;
+		job.pw = sc.pw;
 		job.out = out + (size_t)(j - tile->y0) * out_stride;
 		job.out_pixel_stride = 5;
 		frame->k->resolve(&job);

@@ -233,6 +233,13 @@ typedef struct flipaa_config {
 	                                  the window's pixels exceed (a quantile,
 	                                  exact), then clamped to [floor, cap];
 	                                  0 = off, else (0, 1] */
+	double primary_weight;         /* weight of each primary sample in a
+	                                  refined pixel, relative to 1 for each
+	                                  refinement sample, 0..1 (1 = the paper's
+	                                  equal weights; primary samples sit on the
+	                                  pixel's border and see half outside it;
+	                                  both groups are centred on the pixel, so
+	                                  any weight keeps the image in place) */
 	double escalate_scale;         /* escalate when a refined pixel's sample
 	                                  range exceeds escalate_scale x threshold;
 	                                  0 < escalate_scale <= 1000 */

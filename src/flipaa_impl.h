@@ -89,14 +89,15 @@ typedef struct fa_grad_job {
 	uint32_t *gsum;   /* [n] sum of the pair-wise gradients */
 } fa_grad_job;
 
-/* Resolve job: out[p * 5 + ch] = (primary sum + rsum[ch * stride + p]) / count[p]
- * with primary sum = ((c[s0] + c[s1]) + c[s2]) (+ c[s3]) where channel ch of
- * slot s of pixel p is c[(s * 5 + ch) * stride + p]; count 0 gives 0. */
+/* Resolve job: out[p * 5 + ch] = (pw[p] * psum + rsum[ch * stride + p]) / count[p]
+ * with psum = ((c[s0] + c[s1]) + c[s2]) (+ c[s3]) where channel ch of slot s
+ * of pixel p is c[(s * 5 + ch) * stride + p]; count 0 gives 0. */
 typedef struct fa_resolve_job {
 	int n, k, stride;
 	const float *c;
 	const float *rsum;
 	const float *count;
+	const float *pw;
 	float *out;
 	size_t out_pixel_stride; /* floats between pixels of out (5) */
 } fa_resolve_job;

@@ -136,12 +136,14 @@ void FA_SSE_SUFFIX(fa_resolve)(const fa_resolve_job *job)
 	for (; p + 4 <= n; p += 4) {
 		__m128 cnt = _mm_loadu_ps(job->count + p);
 		__m128 ok = _mm_cmpgt_ps(cnt, zero);
+		__m128 pw = _mm_loadu_ps(job->pw + p);
 		float res[5][4];
 		int ch, s, l;
 		for (ch = 0; ch < 5; ch++) {
 			__m128 sum = _mm_loadu_ps(job->c + (size_t)ch * st + p);
 			for (s = 1; s < k; s++)
 				sum = _mm_add_ps(sum, _mm_loadu_ps(job->c + (size_t)(s * 5 + ch) * st + p));
+			sum = _mm_mul_ps(pw, sum);
 			sum = _mm_add_ps(sum, _mm_loadu_ps(job->rsum + (size_t)ch * st + p));
 			/* lanes with count 0 divide by 1 and are then masked to 0 */
 			_mm_storeu_ps(res[ch], _mm_and_ps(ok, _mm_div_ps(sum, _mm_or_ps(_mm_and_ps(ok, cnt),
@@ -159,6 +161,7 @@ void FA_SSE_SUFFIX(fa_resolve)(const fa_resolve_job *job)
 		tail.c = job->c + p;
 		tail.rsum = job->rsum + p;
 		tail.count = job->count + p;
+		tail.pw = job->pw + p;
 		tail.out = job->out + (size_t)p * job->out_pixel_stride;
 		fa_resolve_scalar(&tail);
 	}

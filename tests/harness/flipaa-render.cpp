@@ -45,6 +45,7 @@ const char *kUsage =
 	"                   second one reported)\n"
 	"  --thr-scale X  --thr-floor X  --thr-cap X  --thr-fixed X  --esc-scale X\n"
 	"  --budget X      FRAME mode: refine the share X of pixels with the largest gradients\n"
+	"  --primary-weight W  weight of primary samples in refined pixels (0..1)\n"
 	"  --metric sum|max|luma  --gamma G  --jitter J  --transmit\n"
 	"  --block2x2  --neighbour  --no-flags  --isa auto|scalar|sse2|sse41\n"
 	"  --threads N      tiles rendered by N threads (default 1)\n"
@@ -108,13 +109,13 @@ flipaa_refine parse_refine(const char *s)
 struct Overrides {
 	bool primary = false, refine = false, escalate = false, mode = false;
 	bool thr_scale = false, thr_floor = false, thr_cap = false, thr_fixed = false;
-	bool esc_scale = false, budget = false, metric = false, gamma = false, jitter = false;
+	bool esc_scale = false, budget = false, pweight = false, metric = false, gamma = false, jitter = false;
 	bool transmit = false, flags = false, isa = false;
 	flipaa_config v{};
 	bool any() const
 	{
 		return primary || refine || escalate || mode || thr_scale || thr_floor || thr_cap ||
-		       thr_fixed || esc_scale || budget || metric || gamma || jitter || transmit || flags || isa;
+		       thr_fixed || esc_scale || budget || pweight || metric || gamma || jitter || transmit || flags || isa;
 	}
 	void apply(flipaa_config &c) const
 	{
@@ -128,6 +129,7 @@ struct Overrides {
 		if (thr_fixed) c.threshold_fixed = v.threshold_fixed;
 		if (esc_scale) c.escalate_scale = v.escalate_scale;
 		if (budget) c.refine_budget = v.refine_budget;
+		if (pweight) c.primary_weight = v.primary_weight;
 		if (metric) c.metric = v.metric;
 		if (gamma) c.gamma = v.gamma;
 		if (jitter) c.jitter = v.jitter;
@@ -252,6 +254,7 @@ int main(int argc, char **argv)
 		else if (a == "--thr-cap") { ov.thr_cap = true; ov.v.threshold_cap = parse_double(a.c_str(), val()); }
 		else if (a == "--thr-fixed") { ov.thr_fixed = true; ov.v.threshold_fixed = parse_double(a.c_str(), val()); }
 		else if (a == "--esc-scale") { ov.esc_scale = true; ov.v.escalate_scale = parse_double(a.c_str(), val()); }
+		else if (a == "--primary-weight") { ov.pweight = true; ov.v.primary_weight = parse_double(a.c_str(), val()); }
 		else if (a == "--budget") { ov.budget = true; ov.v.refine_budget = parse_double(a.c_str(), val()); }
 		else if (a == "--gamma") { ov.gamma = true; ov.v.gamma = parse_double(a.c_str(), val()); }
 		else if (a == "--jitter") { ov.jitter = true; ov.v.jitter = parse_double(a.c_str(), val()); }
