@@ -67,7 +67,8 @@ compiled_by="flipaa patch series (patches/build-povray.sh)"
 configure_args="--disable-optimiz --without-libsdl --without-x --with-boost-thread=boost_thread --with-libflipaa=flipaa"
 configure_cxxflags=-O2
 
-say() { echo "build-povray: $*"; }
+start_time=$(date +%s)
+say() { echo "build-povray: [$(($(date +%s) - start_time)) s] $*"; }
 die() { echo "build-povray: error: $*" >&2; exit 1; }
 
 # ---------------------------------------------------------------------------
