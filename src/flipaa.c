@@ -96,22 +96,30 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 		cfg->escalate = FLIPAA_REFINE_NONE;
 		break;
 	case FLIPAA_PRESET_FAST:
-		/* DESIGN.md section 5: per-2x2-block decisions and escalation
-		 * where the refined pixel still disagrees; a visible floor keeps
-		 * flat frames from refining float noise. */
+		/* Tuned on dense-field playback of nine Debian example scenes
+		 * (README, "How the presets were chosen"): decisions per aligned
+		 * 2x2 block catch what one pixel's three samples miss; twice the
+		 * frame mean with a visible floor (6/255 summed over r, g, b) keeps
+		 * flat and noisy frames from refining; border-sitting primary
+		 * samples count half in refined pixels. */
 		cfg->primary = FLIPAA_PRIMARY_FLIPTRI;
 		cfg->refine = FLIPAA_REFINE_RGSS4;
-		cfg->escalate = FLIPAA_REFINE_NROOKS16;
-		cfg->escalate_scale = 1.0;
-		cfg->threshold_floor = 3.0 * 2.0 / 255.0;
+		cfg->escalate = FLIPAA_REFINE_NONE;
+		cfg->threshold_scale = 2.0;
+		cfg->threshold_floor = 6.0 / 255.0;
+		cfg->primary_weight = 0.5;
 		cfg->flags = FLIPAA_FLAG_BLOCK2X2;
 		break;
 	case FLIPAA_PRESET_HIGH:
-		cfg->primary = FLIPAA_PRIMARY_FLIPQUAD;
-		cfg->refine = FLIPAA_REFINE_NROOKS16;
-		cfg->escalate = FLIPAA_REFINE_RGSS4;
-		cfg->threshold_scale = 0.5;
-		cfg->threshold_floor = 3.0 * 1.0 / 255.0;
+		/* as fast, plus 16 N-rooks samples where a refined pixel's own
+		 * seven samples still differ by more than twice the threshold */
+		cfg->primary = FLIPAA_PRIMARY_FLIPTRI;
+		cfg->refine = FLIPAA_REFINE_RGSS4;
+		cfg->escalate = FLIPAA_REFINE_NROOKS16;
+		cfg->escalate_scale = 2.0;
+		cfg->threshold_scale = 2.0;
+		cfg->threshold_floor = 3.0 / 255.0;
+		cfg->primary_weight = 0.5;
 		cfg->flags = FLIPAA_FLAG_BLOCK2X2;
 		break;
 	}
