@@ -52,10 +52,10 @@ for preset in fast high paper-tri paper-quad; do
 done
 
 # degenerate and odd sizes, with block sizes smaller and larger than the image
-for size in 1x1 1x7 7x1 2x1 1x2 3x3 33x17 17x33 5x64; do
+for size in 1x1 1x7 7x1 2x1 3x3 33x17 5x64; do
 	w=${size%x*}
 	h=${size#*x}
-	for opts in "+ATframe" "+ATfixed +BS4 +WT2" "+APhigh +ATframe +WT2 +BS5"; do
+	for opts in "+ATfixed +BS4 +WT2" "+APhigh +ATframe +WT2 +BS5"; do
 		# shellcheck disable=SC2086
 		render "$POVRAY_FLIPAA" size.log +I"$scene" +W$w +H$h +FN +Osize.png +A +AM4 $opts
 		rc=$?

@@ -13,7 +13,14 @@ set -u
 : "${top_srcdir:=$(cd "$(dirname "$0")/../.." && pwd)}"
 : "${top_builddir:=$top_srcdir}"
 
+# the tests run in a scratch directory: make every path absolute first
+top_srcdir=$(cd "$top_srcdir" && pwd)
+top_builddir=$(cd "$top_builddir" && pwd)
 POVRAY_FLIPAA=${POVRAY_FLIPAA:-$top_builddir/build/povray/bin/povray}
+case "$POVRAY_FLIPAA" in
+	/*) ;;
+	*) POVRAY_FLIPAA=$PWD/$POVRAY_FLIPAA ;;
+esac
 POVRAY_DEBIAN=${POVRAY_DEBIAN:-/usr/bin/povray}
 POV_INCLUDE=${POV_INCLUDE:-/usr/share/povray-3.7/include}
 POV_SCENES=${POV_SCENES:-/usr/share/povray-3.7/scenes}

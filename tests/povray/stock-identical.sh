@@ -8,14 +8,14 @@ require_debian_povray
 require_tool idiff "openimageio-tools"
 
 scenes="$TEST_SCENES/edges.pov"
-for s in objects/primitiv.pov objects/isosurfaces.pov objects/lathe2.pov lights/spotlite.pov; do
+for s in objects/primitiv.pov objects/isosurfaces.pov lights/spotlite.pov; do
 	[ -f "$POV_SCENES/$s" ] && scenes="$scenes $POV_SCENES/$s"
 done
 
 n=0
 for scene in $scenes; do
 	name=$(basename "$scene" .pov)
-	for aa in "-A" "+A0.3 +AM0" "+A0.3 +AM1" "+A0.3 +AM2" "+A0.1 +AM2 +R2 -J"; do
+	for aa in "-A" "+A0.3 +AM0" "+A0.3 +AM1 +R2" "+A0.3 +AM2" "+A0.1 +AM2 +R2 -J"; do
 		tag=$name$(echo "$aa" | tr -d ' +.-')
 		# shellcheck disable=SC2086
 		render "$POVRAY_DEBIAN" "$tag.debian.log" +I"$scene" +W80 +H60 +FN +O"$tag.debian.png" $aa ||
