@@ -140,7 +140,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	int step, q;
 	memset(slot, 0, sizeof slot);
 
-	for (step = 0; step < 96 && in.off < in.n; step++) {
+	for (step = 0; step < 1024 && in.off < in.n; step++) {
 		uint8_t op = fz_u8(&in), arg = fz_u8(&in);
 		fa_slot *sl = &slot[arg & 1];
 		int use_null_frame = (arg & 0x0e) == 0x0e; /* 1 in 8 */
