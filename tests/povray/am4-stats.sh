@@ -50,11 +50,15 @@ for run in "paper-tri frame" "fast frame" "high fixed" "fast previous"; do
 		grep -q "of which AA presample" "$log" || fail "$preset $mode: no presample time line"
 	fi
 	if [ "$preset" = paper-tri ] && [ "$mode" = frame ]; then
-		# 1.25 rays per pixel inside; the image border adds a row and a column
-		if [ $((primary * 100)) -ge $((aapixels * 125)) ] && [ $((primary * 100)) -le $((aapixels * 130)) ]; then
-			pass "paper-tri frame: $primary primary rays for $aapixels pixels"
+		# every unique FLIPTRI sample once: per 2x2 block one corner and eight
+		# edge samples shared by two blocks (1.25 per pixel), plus the half
+		# of the edge samples on the image border that has no neighbour:
+		# W*H*5/4 + W + H for even W and H
+		expect=$((96 * 72 * 5 / 4 + 96 + 72))
+		if [ "$primary" -eq "$expect" ]; then
+			pass "paper-tri frame: $primary primary rays for $aapixels pixels, each shared sample traced once"
 		else
-			fail "paper-tri frame: $primary primary rays for $aapixels pixels, expected 1.25 to 1.30 per pixel"
+			fail "paper-tri frame: $primary primary rays for $aapixels pixels, expected $expect"
 		fi
 	fi
 done
