@@ -148,7 +148,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		flipaa_status s;
 		cb.abort_in = (arg & 0xf0) == 0xf0 ? (int)(fz_u8(&in) % 64) : -1;
 
-		switch (op % 17) {
+		switch (op % 18) {
 		case 0: { /* create */
 			flipaa_config cfg;
 			flipaa_rect win;
@@ -440,6 +440,45 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 			FZ_CHECK(n == (rf == 1 ? 4 : rf == 2 ? 16 : 0));
 			for (q = 0; q < n; q++)
 				FZ_CHECK(u[q] > 0.0 && u[q] < 1.0 && v[q] > 0.0 && v[q] < 1.0);
+			break;
+		}
+		case 17: { /* filter_image with any sizes, strides and filters */
+			int w = fz_u8(&in) < 240 ? fz_u8(&in) % 12 : fa_int(&in);
+			int h = fz_u8(&in) < 240 ? fz_u8(&in) % 12 : fa_int(&in);
+			int filt = fz_enum(&in, 3, fz_u8(&in) % 3);
+			int wc, hc;
+			if (w > 12 && w <= FLIPAA_MAX_DIM) w = 12; /* our buffers hold 12x12 */
+			if (h > 12 && h <= FLIPAA_MAX_DIM) h = 12;
+			wc = w > 0 && w <= 12 ? w : 1;
+			hc = h > 0 && h <= 12 ? h : 1;
+			size_t is = (size_t)wc * 5 + fz_u8(&in) % 3 - 1, os = (size_t)wc * 5 + fz_u8(&in) % 3 - 1;
+			float *src = (float *)calloc((size_t)hc * (is + 1) + 1, sizeof(float));
+			float *dst = (float *)calloc((size_t)hc * (os + 1) + 1, sizeof(float));
+			unsigned mask = 0;
+			int nin = (arg & 0x30) == 0x30, nout = (arg & 0xc0) == 0xc0;
+			FZ_CHECK(src && dst);
+			for (q = 0; q < hc * (int)is; q++)
+				src[q] = (float)(q % 7) / 7.0f;
+			s = flipaa_filter_image((flipaa_filter)filt, w, h, nin ? NULL : src, is, nout ? NULL : dst, os);
+			if (nin || nout) {
+				mask = BIT(FLIPAA_ERROR_NULL);
+			} else {
+				if (w < 1 || h < 1 || w > FLIPAA_MAX_DIM || h > FLIPAA_MAX_DIM)
+					mask |= BIT(FLIPAA_ERROR_SIZE);
+				else if (is < (size_t)w * 5 || os < (size_t)w * 5)
+					mask |= BIT(FLIPAA_ERROR_STRIDE);
+				if (filt < 0 || filt > 2)
+					mask |= BIT(FLIPAA_ERROR_OPTION);
+			}
+			fa_expect(s, mask, 0, "flipaa_filter_image");
+			if (s == FLIPAA_OK)
+				for (q = 0; q < h; q++) {
+					int x;
+					for (x = 0; x < w * 5; x++)
+						FZ_CHECK(dst[(size_t)q * os + x] >= 0.0f && dst[(size_t)q * os + x] <= 1.0f);
+				}
+			free(src);
+			free(dst);
 			break;
 		}
 		}

@@ -27,6 +27,8 @@
  *  - an aborted tile writes no output;
  *  - the image, counts, threshold and mean do not depend on the tiling,
  *    tile order or ISA (compared with one scalar whole-window tile);
+ *  - flipaa_filter_image: BOX copies exactly, TENT3/GAUSS3 stay finite and in
+ *    range;
  *  - every allocation is freed.
  */
 #include "fuzz_common.h"
@@ -484,7 +486,7 @@ static flipaa_status fz_render_frame(fz_run *r)
 				for (ch = 0; ch < 5; ch++) {
 					FZ_CHECK(fz_fbits(px[ch]) != FZ_SENTINEL);
 					if (!c->wild) {
-						float tol = 1e-5f * fmaxf(fabsf(c->lo[ch]), fabsf(c->hi[ch]));
+						float tol = 1e-5f * fmaxf(fabsf(c->lo[ch]), fabsf(c->hi[ch])) + 1e-37f; /* + denormal rounding */
 						FZ_CHECK(isfinite(px[ch]));
 						FZ_CHECK(px[ch] >= c->lo[ch] - tol && px[ch] <= c->hi[ch] + tol);
 					}
@@ -706,6 +708,30 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		FZ_CHECK(!run.have_mean || run.mean == ref.mean);
 		if (cfg.threshold_mode == FLIPAA_THRESHOLD_FRAME)
 			FZ_CHECK(rctx->prim == ctx->prim);
+		/* the post-pass filters: BOX copies, the 3x3 ones stay finite and
+		 * inside the traced range */
+		{
+			int ww = win.x1 - win.x0, wh = win.y1 - win.y0, filt = fz_u8(&in) % 3;
+			float *fo = (float *)malloc((size_t)wh * run.ostride * sizeof(float));
+			FZ_CHECK(fo != NULL);
+			FZ_CHECK_STATUS(flipaa_filter_image((flipaa_filter)filt, ww, wh, run.out, run.ostride, fo, run.ostride),
+			                FLIPAA_OK);
+			for (y = 0; y < wh; y++)
+				for (x = 0; x < ww * 5; x++) {
+					float v = fo[(size_t)y * run.ostride + x];
+					if (filt == FLIPAA_FILTER_BOX)
+						FZ_CHECK(fz_same_float(v, run.out[(size_t)y * run.ostride + x]));
+					else if (!ctx->wild) {
+						float tol = 1e-5f * fmaxf(fabsf(ctx->lo[x % 5]), fabsf(ctx->hi[x % 5])) + 1e-37f; /* + denormal rounding */
+						if (!(isfinite(v) && v >= ctx->lo[x % 5] - tol && v <= ctx->hi[x % 5] + tol)) {
+							fprintf(stderr, "filter %d pixel (%d, %d) channel %d: %a, traced range [%a, %a]\n",
+							        filt, x / 5, y, x % 5, v, ctx->lo[x % 5], ctx->hi[x % 5]);
+							FZ_CHECK(!"filtered colour finite and inside the traced range");
+						}
+					}
+				}
+			free(fo);
+		}
 		free(ref.out);
 		free(ref.counts);
 		free(rctx);
