@@ -705,6 +705,8 @@ typedef struct fa_scratch {
 	float *pc;           /* [4 slots][5 ch][n] primary colours */
 	float *rsum;         /* [5][n] */
 	float *pw;           /* [n] primary weight */
+	float *out;          /* [tile] staged output */
+	uint8_t *counts;     /* [tile] staged sample counts */
 	float *count;        /* [n] */
 } fa_scratch;
 
@@ -776,7 +778,7 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 	/* one allocation for all scratch (and the one-pass store) */
 	{
 		size_t n = (size_t)dw;
-		size_t sz[8];
+		size_t sz[10];
 		int q;
 		memset(&local_store, 0, sizeof local_store);
 		if (one_pass)
@@ -789,8 +791,12 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 		sz[5] = 20 * n * sizeof(float);
 		sz[6] = 7 * n * sizeof(float);
 		sz[7] = one_pass ? local_store.count * sizeof(fa_sample) : 0;
+		/* the tile's output is staged here and copied out only when the
+		 * whole tile succeeded: an aborted call writes nothing */
+		sz[8] = (size_t)tw * (size_t)th * 5 * sizeof(float);
+		sz[9] = (size_t)tw * (size_t)th;
 		bytes = 0;
-		for (q = 0; q < 8; q++)
+		for (q = 0; q < 10; q++)
 			bytes += (sz[q] + 15) & ~(size_t)15;
 		mem = (unsigned char *)fa_alloc(cfg, bytes);
 		if (!mem)
@@ -807,6 +813,8 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 		local_store.s = NULL;
 		if (one_pass)
 			FA_TAKE(fa_sample *, local_store.s, 7);
+		FA_TAKE(float *, sc.out, 8);
+		FA_TAKE(uint8_t *, sc.counts, 9);
 #undef FA_TAKE
 		sc.count = sc.rsum + 5 * n;
 		sc.pw = sc.count + n;
@@ -909,7 +917,7 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 				sc.count[p] = (float)good;
 			}
 			if (counts)
-				counts[(size_t)(j - tile->y0) * counts_stride + p] = (uint8_t)(good + accn);
+				sc.counts[(size_t)(j - tile->y0) * tw + p] = (uint8_t)(good + accn);
 		}
 		job.n = tw;
 		job.k = k;
@@ -918,9 +926,14 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 		job.rsum = sc.rsum;
 		job.count = sc.count;
 		job.pw = sc.pw;
-		job.out = out + (size_t)(j - tile->y0) * out_stride;
+		job.out = sc.out + (size_t)(j - tile->y0) * tw * 5;
 		job.out_pixel_stride = 5;
 		frame->k->resolve(&job);
+	}
+	for (j = 0; j < th; j++) {
+		memcpy(out + (size_t)j * out_stride, sc.out + (size_t)j * tw * 5, (size_t)tw * 5 * sizeof(float));
+		if (counts)
+			memcpy(counts + (size_t)j * counts_stride, sc.counts + (size_t)j * tw, (size_t)tw);
 	}
 	local.pixels += (uint64_t)tw * (uint64_t)th;
 	if (one_pass) {

@@ -88,9 +88,12 @@
  * to FLIPAA_SAMPLE_BYTES (32) bytes:
  *      FLIPTRI   1.25 samples/pixel -> 40 bytes per pixel
  *      FLIPQUAD  2.00 samples/pixel -> 64 bytes per pixel
- * plus one byte per pixel of refinement decisions.  flipaa_frame_bytes()
- * returns the exact figure.  One-pass modes hold only per-tile storage,
- * freed before flipaa_render_tile returns.
+ * (plus one line of samples along the window's right and bottom edge);
+ * decisions are not stored, each tile call recomputes them.
+ * flipaa_frame_bytes() returns the exact figure.  Every tile call also
+ * allocates per-call scratch of about 60 bytes per pixel of the tile (the
+ * staged output among it), freed before it returns; one-pass modes add the
+ * tile's own samples to that and keep no frame store.
  *
  * ---------------------------------------------------------------------------
  * Errors
@@ -292,7 +295,7 @@ typedef struct flipaa_trace_args {
 } flipaa_trace_args;
 
 /** @return 0 to go on, nonzero to abort the tile call (which then returns
- *  FLIPAA_ERROR_ABORTED and writes no output). */
+ *  FLIPAA_ERROR_ABORTED and writes nothing to out or counts). */
 typedef int (*flipaa_trace_fn)(const flipaa_trace_args *args);
 
 /* ------------------------------------------------------------------------- */
@@ -398,11 +401,13 @@ flipaa_status flipaa_filter_image(flipaa_filter filter, int width, int height,
 /* Patterns (for tests, tools and documentation)                             */
 /* ------------------------------------------------------------------------- */
 /** The (u, v) points of a pixel's primary pattern, mirrored for its global
- *  parity.  @return the number of points (3 or 4), 0 for a bad primary. */
+ *  parity.  @return the number of points (3 or 4); 0 for a bad primary or a
+ *  pixel outside 0..FLIPAA_MAX_DIM-1. */
 int flipaa_primary_points(flipaa_primary primary, int i, int j, double u[4], double v[4]);
 
 /** The unjittered (u, v) points of a refinement pattern for pixel (i, j),
- *  mirrored like the primary pattern.  @return 0, 4 or 16. */
+ *  mirrored like the primary pattern.  @return 4 or 16; 0 for NONE, a bad
+ *  pattern or a pixel outside 0..FLIPAA_MAX_DIM-1. */
 int flipaa_refine_points(flipaa_refine refine, int i, int j, double u[16], double v[16]);
 
 /** Number of unique primary samples the pixels of `window` need. */

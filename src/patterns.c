@@ -182,6 +182,8 @@ int flipaa_primary_points(flipaa_primary primary, int i, int j, double u[4], dou
 	int n, s;
 	if (primary != FLIPAA_PRIMARY_FLIPTRI && primary != FLIPAA_PRIMARY_FLIPQUAD)
 		return 0;
+	if (i < 0 || j < 0 || i >= FLIPAA_MAX_DIM || j >= FLIPAA_MAX_DIM)
+		return 0;
 	n = fa_pixel_refs(primary, i, j, refs);
 	for (s = 0; s < n; s++) {
 		double x, y;
@@ -195,6 +197,8 @@ int flipaa_primary_points(flipaa_primary primary, int i, int j, double u[4], dou
 int flipaa_refine_points(flipaa_refine refine, int i, int j, double u[16], double v[16])
 {
 	double stratum;
+	if (i < 0 || j < 0 || i >= FLIPAA_MAX_DIM || j >= FLIPAA_MAX_DIM)
+		return 0;
 	return fa_refine_points(refine, i, j, u, v, &stratum);
 }
 
