@@ -66,15 +66,16 @@ done
 # threshold mode "previous" carries the mean gradient from one animation
 # frame to the next: the scene does not move, so frame 2 must use the
 # threshold frame mode computes, and frame 1 (no previous frame) uses +A
+# (+A0.9: a cap high enough that the frame mode's threshold stays below it)
 thresholds() { # log -> the thresholds of its frames, one a line
 	sed -n 's/^Adaptive AA (Method 4): .*threshold ([a-z]*) \([0-9.]*\),.*/\1/p' "$1"
 }
-render "$POVRAY_FLIPAA" prev.log +I"$scene" +W64 +H48 +FN +Oprev.png +A0.3 +AM4 +ATprevious +KFI1 +KFF2 &&
-render "$POVRAY_FLIPAA" frame.log +I"$scene" +W64 +H48 +FN +Oframe.png +A0.3 +AM4 +ATframe
+render "$POVRAY_FLIPAA" prev.log +I"$scene" +W64 +H48 +FN +Oprev.png +A0.9 +AM4 +ATprevious +KFI1 +KFF2 &&
+render "$POVRAY_FLIPAA" frame.log +I"$scene" +W64 +H48 +FN +Oframe.png +A0.9 +AM4 +ATframe
 prev1=$(thresholds prev.log | sed -n 1p)
 prev2=$(thresholds prev.log | sed -n 2p)
 frame=$(thresholds frame.log | sed -n 1p)
-if [ "$prev1" = 0.30000 ] && [ -n "$frame" ] && [ "$prev2" = "$frame" ] && [ "$frame" != 0.30000 ]; then
+if [ "$prev1" = 0.90000 ] && [ -n "$frame" ] && [ "$prev2" = "$frame" ] && [ "$frame" != 0.90000 ]; then
 	pass "previous mode: frame 1 threshold $prev1 (+A), frame 2 $prev2 = frame mode $frame"
 else
 	fail "previous mode: frame 1 '$prev1', frame 2 '$prev2', frame mode '$frame'"

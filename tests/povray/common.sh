@@ -79,6 +79,15 @@ render() {
 	_log=$2
 	shift 2
 	"$_bin" -D "$@" >"$_log" 2>&1
+	_rc=$?
+	# POV-Ray's frontend gives up if its worker thread is slow to start,
+	# which happens on a busy machine; that is not what is tested here
+	if [ "$_rc" -ne 0 ] && grep -q "Timed out waiting for worker thread startup" "$_log"; then
+		echo "note: POV-Ray startup timed out (busy machine), retrying once"
+		"$_bin" -D "$@" >"$_log" 2>&1
+		_rc=$?
+	fi
+	return "$_rc"
 }
 
 # same_pixels A B: exit 0 if the two images have identical pixels
