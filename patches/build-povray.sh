@@ -185,11 +185,29 @@ if [ "$fresh_tree" = yes ] || [ ! -f "$tree/Makefile" ]; then
 	say "prebuild.sh"
 	(cd "$tree/unix" && ./prebuild.sh) >"$out/prebuild.log" 2>&1 ||
 		{ tail -n 30 "$out/prebuild.log" >&2; die "prebuild.sh failed"; }
+	# configure's results are cached outside the clone, keyed by everything
+	# they depend on: this script, the patches, the installed build
+	# dependencies and the compiler (a stale cache is simply not found)
+	config_key=$( {
+		echo "$stamp $cxx"
+		# shellcheck disable=SC2086
+		dpkg-query -W $deps 2>/dev/null || true
+		g++ --version 2>/dev/null | head -n 1
+	} | sha256sum | cut -d' ' -f1)
+	config_cache=$cache/configure/$config_key.cache
+	mkdir -p "$cache/configure"
+	run_configure() {
+		# shellcheck disable=SC2086
+		(cd "$tree" && ./configure $configure_args --cache-file="$1" CXX="$cxx" \
+			CXXFLAGS="$configure_cxxflags" COMPILED_BY="$compiled_by") >"$out/configure.log" 2>&1
+	}
 	say "configure"
-	# shellcheck disable=SC2086
-	(cd "$tree" && ./configure $configure_args CXX="$cxx" CXXFLAGS="$configure_cxxflags" \
-		COMPILED_BY="$compiled_by") >"$out/configure.log" 2>&1 ||
-		{ tail -n 30 "$out/configure.log" >&2; die "configure failed (see $out/configure.log)"; }
+	if ! run_configure "$config_cache"; then
+		rm -f "$config_cache"
+		say "configure failed with the cached results, once more without them"
+		run_configure /dev/null ||
+			{ tail -n 30 "$out/configure.log" >&2; die "configure failed (see $out/configure.log)"; }
+	fi
 	echo "$stamp" >"$tree/.flipaa-stamp"
 fi
 
