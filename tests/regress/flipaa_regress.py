@@ -242,6 +242,9 @@ def parse_stats(text):
     return st
 
 
+STARTUP_TIMEOUT = "Timed out waiting for worker thread startup"
+
+
 class RenderError(RuntimeError):
     pass
 
@@ -257,9 +260,15 @@ def run_povray(povray, scene, args, width, height, out, threads=2, depth=8, time
         cmd += ["+W%d" % width, "+H%d" % height, "+WT%d" % threads,
                 "+FN%s" % ("16" if depth == 16 else ""), "+O" + out]
         cmd += scene.options + list(args)
-        r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True,
-                           timeout=timeout, env=_povray_env(cwd))
-        text = r.stdout + r.stderr
+        for attempt in (1, 2):
+            r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True,
+                               timeout=timeout, env=_povray_env(cwd))
+            text = r.stdout + r.stderr
+            # POV-Ray gives up starting its worker threads on a busy machine;
+            # that is not a property of the scene or method: retry once
+            if r.returncode == 0 or STARTUP_TIMEOUT not in text or attempt == 2:
+                break
+            log("  note: povray worker startup timed out (busy machine), retrying once")
         if r.returncode != 0 or not os.path.exists(out):
             tail = "\n".join(text.splitlines()[-15:])
             raise RenderError("povray failed (rc %d): %s\n%s" % (r.returncode, " ".join(cmd), tail))
