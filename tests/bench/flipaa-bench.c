@@ -218,7 +218,7 @@ int main(int argc, char **argv)
 	flipaa_preset preset;
 	flipaa_config cfg;
 	float *buf;
-	double overhead_ns[2] = { -1.0, -1.0 }, base_gr[8] = { 0 };
+	double overhead_one = -1.0, overhead_ns[2] = { -1.0, -1.0 }, base_gr[8] = { 0 };
 	for (a = 1; a < argc; a++) {
 		if (!strcmp(argv[a], "--runs") && a + 1 < argc) runs = atoi(argv[++a]);
 		else if (!strcmp(argv[a], "--sizes") && a + 1 < argc) sizes_arg = argv[++a];
@@ -252,7 +252,7 @@ int main(int argc, char **argv)
 
 	printf("flipaa %s bench: preset %s, FRAME mode, median of %d runs\n",
 	       FLIPAA_VERSION_STRING, preset_name, runs);
-	printf("tiles: %s\n", tile_arg ? "as given by --tile" : "size/16 (16x16 = 256 tiles per frame, like 64x64 tiles at 1024x1024)");
+	printf("tiles: %s\n", tile_arg ? "as given by --tile" : "64x64 up to 1024x1024, else size/4 (16 tiles)");
 	printf("Mpixel/s per stage (higher is better); ns/px = all three stages per pixel\n");
 	for (sc = 0; sc < 2; sc++) {
 	printf("\n%s\n", sc == 0 ? "Flat colour callback (no pixel refines: the fixed cost of every pixel)"
@@ -262,7 +262,10 @@ int main(int argc, char **argv)
 	for (si = 0; si < nsizes; si++) {
 		int w = sizes[si], h = sizes[si];
 		double px = (double)w * h;
-		tile = tile_arg ? tile_arg : (w / 16 > 16 ? w / 16 : 16);
+		/* 64x64 (POV-Ray-like) up to 1024x1024; bigger frames in 4x4 tiles,
+		 * because the schedule stage's cost grows with tiles x frame size
+		 * (see the tile table) and would take minutes per run */
+		tile = tile_arg ? tile_arg : (w <= 1024 ? 64 : w / 4);
 		if (tile > 64 && (size_t)tile * tile > (size_t)FLIPAA_MAX_DIM * 64) tile = 64;
 		for (ki = 0; ki < NSETS; ki++) {
 			double ts[64], tg[64], tr[64], tot[64], ms, mg, mr, mt, refined = 0.0;
@@ -339,7 +342,27 @@ int main(int argc, char **argv)
 			       g3[ki], g3[ki] / g3[0], g4[ki], g4[ki] / g4[0], r3[ki], r3[ki] / r3[0], r4[ki], r4[ki] / r4[0]);
 		}
 	}
+	/* the same frame as one tile: the kernel's cost without the schedule
+	 * stage's per-tile scan of the whole frame store */
+	if (nsizes > 0) {
+		double tt[64];
+		int r, w = sizes[0];
+		flipaa_config_preset(&cfg, preset);
+		cfg.threshold_mode = FLIPAA_THRESHOLD_FRAME;
+		for (r = 0; r < runs; r++) {
+			stage_times st;
+			if ((size_t)w * w > (size_t)FLIPAA_MAX_DIM * 64 || run_frame(&cfg, w, w, w, buf, &st, trace_flat) != 0)
+				break;
+			tt[r] = st.sched + st.grad + st.res;
+		}
+		if (r == runs) {
+			overhead_one = 1e9 * median(tt, runs) / ((double)w * w);
+			printf("\nWhole %dx%d frame as one tile, default ISA, flat callback: %.2f ns/px\n", w, w, overhead_one);
+		}
+	}
 	printf("\noverhead_ns_per_pixel=%.3f\n", overhead_ns[0]);
+	if (overhead_one > 0)
+		printf("overhead_ns_per_pixel_one_tile=%.3f\n", overhead_one);
 	printf("overhead_ns_per_pixel_checker=%.3f\n", overhead_ns[1]);
 	free(buf);
 	return 0;

@@ -4,14 +4,14 @@
 # Copyright (C) 2026 the flipaa authors.
 # SPDX-License-Identifier: AGPL-3.0-or-later
 #
-#   overhead.sh [--runs N] [--chess-wrapper FILE] NS_PER_PIXEL
+#   overhead.sh [--runs N] [--chess-wrapper FILE] NS_PER_PIXEL [LABEL=NS...]
 #
 # Renders Debian's povray-examples scenes with the stock POV-Ray
 # (+AM0 -D +W320 +H240 +WT1, from a scratch directory), takes the median
 # "Trace Time" of N runs, and divides it by the pixel count (one primary ray
 # per pixel at +AM0) and by POV-Ray's own ray count (primary + secondary).
 # NS_PER_PIXEL (from flipaa-bench) is then printed as a share of the trace
-# time per pixel.  Scenes: templates/Basic_Scenes/Checkered_plane.pov (a
+# time per pixel; further LABEL=NS figures get a share line each.  Scenes: templates/Basic_Scenes/Checkered_plane.pov (a
 # cheap scene, so the share is a high estimate) and, when the wrapper is
 # given and found, advanced/chess2.pov without focal blur.
 #
@@ -23,18 +23,20 @@ set -u
 
 runs=3
 wrapper=
-while [ $# -gt 1 ]; do
+while [ $# -gt 0 ]; do
 	case "$1" in
 	--runs) runs=$2; shift 2 ;;
 	--chess-wrapper) wrapper=$2; shift 2 ;;
 	*) break ;;
 	esac
 done
-if [ $# -ne 1 ]; then
-	echo "usage: $0 [--runs N] [--chess-wrapper FILE] NS_PER_PIXEL" >&2
+if [ $# -lt 1 ]; then
+	echo "usage: $0 [--runs N] [--chess-wrapper FILE] NS_PER_PIXEL [LABEL=NS...]" >&2
 	exit 2
 fi
 ns=$1
+shift
+extra="$*"
 povray=${POVRAY:-/usr/bin/povray}
 [ -n "$povray" ] || povray=/usr/bin/povray
 examples=${POVRAY_EXAMPLES:-/usr/share/povray-3.7/scenes}
@@ -78,7 +80,7 @@ report() {
 	name=$1
 	shift
 	res=$(render "$@") || return 0
-	echo "$res" | sort -n | awk -v name="$name" -v ns="$ns" -v px=$((W * H)) '
+	echo "$res" | sort -n | awk -v name="$name" -v ns="$ns" -v px=$((W * H)) -v extra="$extra" '
 		{ t[NR] = $1; r[NR] = $2 }
 		END {
 			m = (NR % 2) ? t[(NR + 1) / 2] : (t[NR / 2] + t[NR / 2 + 1]) / 2
@@ -86,6 +88,12 @@ report() {
 			nspx = m * 1e9 / px
 			nsray = m * 1e9 / rays
 			printf "%-16s %8.3f s %9d %8.1f %8.1f %9.3f %7.2f %%\n", name, m, rays, nspx, nsray, ns, 100 * ns / nspx
+			n = split(extra, e, " ")
+			for (i = 1; i <= n; i++) {
+				split(e[i], kv, "=")
+				if (kv[2] != "")
+					printf "%-16s %-38s %9.3f %7.2f %%\n", "", "  (" kv[1] ")", kv[2], 100 * kv[2] / nspx
+			}
 		}'
 }
 
