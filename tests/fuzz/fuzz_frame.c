@@ -398,7 +398,11 @@ static flipaa_status fz_render_frame(fz_run *r)
 		FZ_CHECK_STATUS(flipaa_presample(f, &r->ta[0], fz_trace, c, NULL), FLIPAA_ERROR_STATE);
 		FZ_CHECK_STATUS(flipaa_frame_threshold(f, &thr), FLIPAA_OK);
 		st = flipaa_frame_mean(f, &m);
-		if (st == FLIPAA_OK) {
+		if (cfg->refine_budget > 0.0) {
+			/* a quantile of the gradients, clamped */
+			FZ_CHECK(thr == fz_clamp_threshold(cfg, thr));
+			FZ_CHECK(thr >= 0.0 && thr <= 4.0);
+		} else if (st == FLIPAA_OK) {
 			FZ_CHECK(m >= 0.0 && m <= 4.0);
 			FZ_CHECK(thr == fz_clamp_threshold(cfg, cfg->threshold_scale * m));
 		} else {
@@ -570,6 +574,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	if (b >= 128)
 		cfg.flags = b >= 250 ? fz_u32(&in) : (unsigned)(b & FLIPAA_FLAGS_ALL);
 	cfg.use_transmit = fz_u8(&in) & 1;
+	/* refine_budget comes from the last input byte (so older corpus files
+	 * keep their meaning): 0xf0..0xff choose one of 16 values */
+	if (size > 0 && data[size - 1] >= 0xf0) {
+		static const double budgets[16] = {
+			0.0, 1e-9, 0.001, 0.01, 0.05, 0.1, 0.25, 0.5, 0.75, 0.999, 1.0, 1.0000001, -0.01, 2.0, NAN, 0.3
+		};
+		cfg.refine_budget = budgets[data[size - 1] - 0xf0];
+	}
 	b = fz_u8(&in);
 	if (b >= 200) {
 		al.left = b == 255 ? -1 : fz_u8(&in) % 8;

@@ -137,6 +137,12 @@ def seeds_frame():
     s["bad-size"] = frame(0, size_byte=252)
     s["bad-preset"] = bytes([251])
     s["empty"] = b""
+    # refine_budget is taken from the last byte (0xf0 + index)
+    s["budget-quarter"] = frame(2, w=24, h=16, pattern=0, tiles_a=grid, tiles_b=grid) + bytes([0xf6])
+    s["budget-tiny"] = frame(0, w=24, h=16, pattern=1, flags=2) + bytes([0xf1])
+    s["budget-all"] = frame(1, w=12, h=12, pattern=0) + bytes([0xfa])
+    s["bad-budget-nan"] = frame(0) + bytes([0xfe])
+    s["bad-budget-above-1"] = frame(0) + bytes([0xfb])
     return {k: v for k, v in s.items() if v is not None}
 
 
