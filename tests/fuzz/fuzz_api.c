@@ -63,8 +63,9 @@ static int fa_int(fz_in *in)
 	return (int)fz_u32(in);
 }
 
-/* FLIPAA_FUZZ_SKIP=huge-coords keeps pixel coordinates within +-2^20
- * (a reported bug: int overflow near INT_MIN/INT_MAX in patterns.c) */
+/* FLIPAA_FUZZ_SKIP=huge-coords keeps coordinates within +-2^20 (int
+ * overflow near INT_MIN/INT_MAX in patterns.c was found this way; the
+ * pattern queries now reject such pixels, unique_primary_samples does not) */
 static int fa_huge(int v)
 {
 	if (fz_skip("huge-coords") && (v > (1 << 20) || v < -(1 << 20)))
@@ -432,12 +433,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		case 16: { /* pattern points anywhere */
 			double u[16], v[16];
 			int i = fa_huge(fa_int(&in)), j = fa_huge(fa_int(&in)), n, pr = fz_enum(&in, 2, arg & 1), rf = fz_enum(&in, 3, (arg >> 1) % 3);
+			int inside = i >= 0 && i < FLIPAA_MAX_DIM && j >= 0 && j < FLIPAA_MAX_DIM;
 			n = flipaa_primary_points((flipaa_primary)pr, i, j, u, v);
-			FZ_CHECK(n == (pr == 0 ? 3 : pr == 1 ? 4 : 0));
+			FZ_CHECK(n == (!inside ? 0 : pr == 0 ? 3 : pr == 1 ? 4 : 0));
 			for (q = 0; q < n; q++)
 				FZ_CHECK(u[q] >= 0.0 && u[q] <= 1.0 && v[q] >= 0.0 && v[q] <= 1.0);
 			n = flipaa_refine_points((flipaa_refine)rf, i, j, u, v);
-			FZ_CHECK(n == (rf == 1 ? 4 : rf == 2 ? 16 : 0));
+			FZ_CHECK(n == (!inside ? 0 : rf == 1 ? 4 : rf == 2 ? 16 : 0));
 			for (q = 0; q < n; q++)
 				FZ_CHECK(u[q] > 0.0 && u[q] < 1.0 && v[q] > 0.0 && v[q] < 1.0);
 			break;
