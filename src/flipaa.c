@@ -366,6 +366,9 @@ flipaa_status flipaa_frame_mean(const flipaa_frame *frame, double *mean)
 	return FLIPAA_OK;
 }
 
+static int imin(int a, int b) { return a < b ? a : b; }
+static int imax(int a, int b) { return a > b ? a : b; }
+
 /* ------------------------------------------------------------------------- */
 /* Tracing into a store                                                      */
 /* ------------------------------------------------------------------------- */
@@ -454,14 +457,34 @@ static flipaa_status trace_store(const flipaa_frame *fr, fa_store *st, const fli
 	int c;
 	for (c = 0; c < FA_CLASSES; c++) {
 		const fa_class_range *cr = &st->cls[c];
+		int l0 = cr->line0, l1 = cr->line0 + cr->nlines - 1;
+		int p0 = cr->pos0, p1 = cr->pos0 + cr->npos - 1;
 		int lg0, lg1, pg0, pg1, lg, pg;
 		if (cr->nlines <= 0 || cr->npos <= 0)
 			continue;
+		if (own) {
+			/* only the lines and positions whose owner can lie in `own`
+			 * (a superset by one line; the owner test below decides),
+			 * so a tile's cost does not grow with the frame */
+			int m = fr->cfg.primary == FLIPAA_PRIMARY_FLIPTRI ? 2 : 1;
+			int ol0, ol1, op0, op1;
+			if (c == FA_CLASS_H) {
+				ol0 = own->y0 / m - 1; ol1 = own->y1 / m + 1; op0 = own->x0; op1 = own->x1 - 1;
+			} else if (c == FA_CLASS_V) {
+				ol0 = own->x0 / m - 1; ol1 = own->x1 / m + 1; op0 = own->y0; op1 = own->y1 - 1;
+			} else {
+				ol0 = own->y0 / 2 - 1; ol1 = own->y1 / 2 + 1; op0 = own->x0 / 2 - 1; op1 = own->x1 / 2 + 1;
+			}
+			l0 = imax(l0, ol0); l1 = imin(l1, ol1);
+			p0 = imax(p0, op0); p1 = imin(p1, op1);
+			if (l0 > l1 || p0 > p1)
+				continue;
+		}
 		/* packets: 2x2 groups of (line, pos), aligned globally */
-		lg0 = cr->line0 >> 1;
-		lg1 = (cr->line0 + cr->nlines - 1) >> 1;
-		pg0 = cr->pos0 >> 1;
-		pg1 = (cr->pos0 + cr->npos - 1) >> 1;
+		lg0 = l0 >> 1;
+		lg1 = l1 >> 1;
+		pg0 = p0 >> 1;
+		pg1 = p1 >> 1;
 		for (lg = lg0; lg <= lg1; lg++) {
 			for (pg = pg0; pg <= pg1; pg++) {
 				fa_packet p;
@@ -621,8 +644,6 @@ static uint32_t neighbour_gradient(const flipaa_frame *fr, const fa_store *st, i
 /* ------------------------------------------------------------------------- */
 /* Tile rendering                                                            */
 /* ------------------------------------------------------------------------- */
-static int imin(int a, int b) { return a < b ? a : b; }
-static int imax(int a, int b) { return a > b ? a : b; }
 
 typedef struct fa_refined {
 	float sum[5];       /* ((l0+l1)+(l2+l3)) per packet, packets in order */

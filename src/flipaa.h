@@ -410,7 +410,8 @@ int flipaa_primary_points(flipaa_primary primary, int i, int j, double u[4], dou
  *  pattern or a pixel outside 0..FLIPAA_MAX_DIM-1. */
 int flipaa_refine_points(flipaa_refine refine, int i, int j, double u[16], double v[16]);
 
-/** Number of unique primary samples the pixels of `window` need. */
+/** Number of unique primary samples the pixels of `window` need; 0 for an
+ *  empty window or one outside 0..FLIPAA_MAX_DIM. */
 uint64_t flipaa_unique_primary_samples(flipaa_primary primary, const flipaa_rect *window);
 
 #ifdef __cplusplus

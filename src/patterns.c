@@ -207,6 +207,8 @@ uint64_t flipaa_unique_primary_samples(flipaa_primary primary, const flipaa_rect
 	fa_store st;
 	if (!window || window->x1 <= window->x0 || window->y1 <= window->y0)
 		return 0;
+	if (window->x0 < 0 || window->y0 < 0 || window->x1 > FLIPAA_MAX_DIM || window->y1 > FLIPAA_MAX_DIM)
+		return 0;
 	if (primary != FLIPAA_PRIMARY_FLIPTRI && primary != FLIPAA_PRIMARY_FLIPQUAD)
 		return 0;
 	fa_store_ranges(primary, window, &st);
