@@ -420,7 +420,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 			r.x0 = fa_huge(r.x0); r.y0 = fa_huge(r.y0); r.x1 = fa_huge(r.x1); r.y1 = fa_huge(r.y1);
 			int prim = fz_enum(&in, 2, arg & 1);
 			uint64_t n = flipaa_unique_primary_samples((flipaa_primary)prim, (arg & 0x30) == 0x30 ? NULL : &r);
-			if ((arg & 0x30) == 0x30 || r.x1 <= r.x0 || r.y1 <= r.y0 || (prim != 0 && prim != 1)) {
+			if ((arg & 0x30) == 0x30 || r.x1 <= r.x0 || r.y1 <= r.y0 || (prim != 0 && prim != 1) ||
+			    r.x0 < 0 || r.y0 < 0 || r.x1 > FLIPAA_MAX_DIM || r.y1 > FLIPAA_MAX_DIM) {
 				FZ_CHECK(n == 0);
 			} else {
 				/* at least one sample per pixel for FLIPTRI, two for FLIPQUAD */
