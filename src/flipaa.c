@@ -101,18 +101,22 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 		 * 2x2 block catch what one pixel's three samples miss; twice the
 		 * frame mean with a visible floor (6/255 summed over r, g, b) keeps
 		 * flat and noisy frames from refining; border-sitting primary
-		 * samples count half in refined pixels. */
+		 * samples count half in refined pixels; 16 N-rooks samples more
+		 * where a refined pixel's seven samples still differ by over four
+		 * times the threshold (the strongest edges, where the error is). */
 		cfg->primary = FLIPAA_PRIMARY_FLIPTRI;
 		cfg->refine = FLIPAA_REFINE_RGSS4;
-		cfg->escalate = FLIPAA_REFINE_NONE;
+		cfg->escalate = FLIPAA_REFINE_NROOKS16;
+		cfg->escalate_scale = 4.0;
 		cfg->threshold_scale = 2.0;
 		cfg->threshold_floor = 6.0 / 255.0;
 		cfg->primary_weight = 0.5;
 		cfg->flags = FLIPAA_FLAG_BLOCK2X2;
 		break;
 	case FLIPAA_PRESET_HIGH:
-		/* as fast, plus 16 N-rooks samples where a refined pixel's own
-		 * seven samples still differ by more than twice the threshold */
+		/* as fast, escalating already where a refined pixel's seven
+		 * samples differ by more than twice the threshold, with a lower
+		 * floor (3/255) */
 		cfg->primary = FLIPAA_PRIMARY_FLIPTRI;
 		cfg->refine = FLIPAA_REFINE_RGSS4;
 		cfg->escalate = FLIPAA_REFINE_NROOKS16;
