@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "flipaa.h"
@@ -139,5 +140,26 @@ bool write_counts(const std::vector<uint8_t> &counts, int w, int h,
 bool read_image(const std::string &path, Image &img, std::string &err);
 
 } // namespace harness
+
+// Run f(0) .. f(n-1) on `threads` threads (the caller's thread among them),
+// each k taken once from a shared counter.
+template <class F> void parallel_for(int n, int threads, F f)
+{
+	std::atomic<int> next{0};
+	auto work = [&]() {
+		for (;;) {
+			int k = next.fetch_add(1);
+			if (k >= n)
+				return;
+			f(k);
+		}
+	};
+	std::vector<std::thread> pool;
+	for (int t = 1; t < threads; ++t)
+		pool.emplace_back(work);
+	work();
+	for (auto &t : pool)
+		t.join();
+}
 
 #endif

@@ -43,25 +43,6 @@ std::vector<std::pair<double, double>> anchor_points(const std::string &name)
 	return p;
 }
 
-template <class F> void parallel_for(int n, int threads, F f)
-{
-	std::atomic<int> next{0};
-	auto work = [&]() {
-		for (;;) {
-			int k = next.fetch_add(1);
-			if (k >= n)
-				return;
-			f(k);
-		}
-	};
-	std::vector<std::thread> pool;
-	for (int t = 1; t < threads; ++t)
-		pool.emplace_back(work);
-	work();
-	for (auto &t : pool)
-		t.join();
-}
-
 struct TraceCtx {
 	const Source *src;
 	std::atomic<uint64_t> rays{0};

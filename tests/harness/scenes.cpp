@@ -259,37 +259,25 @@ Image scene_reference(const Source &scene, const std::string &scene_name,
 		}
 	}
 	Image ref(W, H);
-	std::atomic<int> next{0};
-	auto work = [&]() {
-		for (;;) {
-			int j = next.fetch_add(1);
-			if (j >= H)
-				return;
-			for (int i = 0; i < W; ++i) {
-				double acc[3] = {0, 0, 0};
-				for (int b = 0; b < G; ++b)
-					for (int a = 0; a < G; ++a) {
-						uint32_t s = uint32_t(a + G * b);
-						double x = i - 0.5 + (a + hash_unit(uint32_t(i), uint32_t(j), s, 0x51u)) / G;
-						double y = j - 0.5 + (b + hash_unit(uint32_t(i), uint32_t(j), s, 0x52u)) / G;
-						float c[3];
-						scene.sample(x, y, c);
-						acc[0] += c[0];
-						acc[1] += c[1];
-						acc[2] += c[2];
-					}
-				float *o = ref.at(i, j);
-				for (int k = 0; k < 3; ++k)
-					o[k] = float(acc[k] / double(G * G));
-			}
+	parallel_for(H, threads, [&](int j) {
+		for (int i = 0; i < W; ++i) {
+			double acc[3] = {0, 0, 0};
+			for (int b = 0; b < G; ++b)
+				for (int a = 0; a < G; ++a) {
+					uint32_t s = uint32_t(a + G * b);
+					double x = i - 0.5 + (a + hash_unit(uint32_t(i), uint32_t(j), s, 0x51u)) / G;
+					double y = j - 0.5 + (b + hash_unit(uint32_t(i), uint32_t(j), s, 0x52u)) / G;
+					float c[3];
+					scene.sample(x, y, c);
+					acc[0] += c[0];
+					acc[1] += c[1];
+					acc[2] += c[2];
+				}
+			float *o = ref.at(i, j);
+			for (int k = 0; k < 3; ++k)
+				o[k] = float(acc[k] / double(G * G));
 		}
-	};
-	std::vector<std::thread> pool;
-	for (int t = 1; t < threads; ++t)
-		pool.emplace_back(work);
-	work();
-	for (auto &t : pool)
-		t.join();
+	});
 	if (!path.empty()) {
 		// write to a private name, then rename: parallel tests may race
 		std::string tmp = path.substr(0, path.size() - 4) + ".tmp" +
