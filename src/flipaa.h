@@ -91,10 +91,10 @@
  * (plus one line of samples along the window's right and bottom edge);
  * decisions are not stored, each tile call recomputes them.
  * flipaa_frame_bytes() returns the exact figure.  Every tile call also
- * allocates per-call scratch of about 22 bytes per pixel of the tile plus
- * about 190 bytes per column (the
- * staged output among it), freed before it returns; one-pass modes add the
- * tile's own samples to that and keep no frame store.
+ * allocates per-call scratch of about 22 bytes per pixel of the tile (the
+ * staged output among it) plus about 150 bytes per column, freed before it
+ * returns; one-pass modes add the tile's own samples to that and keep no
+ * frame store.
  *
  * ---------------------------------------------------------------------------
  * Errors
