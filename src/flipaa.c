@@ -96,6 +96,7 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 		cfg->escalate = FLIPAA_REFINE_NONE;
 		break;
 	case FLIPAA_PRESET_FAST:
+	case FLIPAA_PRESET_HIGH:
 		/* Tuned on dense-field playback of nine Debian example scenes
 		 * (README, "How the presets were chosen"): decisions per aligned
 		 * 2x2 block catch what one pixel's three samples miss; twice the
@@ -112,19 +113,11 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 		cfg->threshold_floor = 6.0 / 255.0;
 		cfg->primary_weight = 0.5;
 		cfg->flags = FLIPAA_FLAG_BLOCK2X2;
-		break;
-	case FLIPAA_PRESET_HIGH:
-		/* as fast, escalating already where a refined pixel's seven
-		 * samples differ by more than twice the threshold, with a lower
-		 * floor (3/255) */
-		cfg->primary = FLIPAA_PRIMARY_FLIPTRI;
-		cfg->refine = FLIPAA_REFINE_RGSS4;
-		cfg->escalate = FLIPAA_REFINE_NROOKS16;
-		cfg->escalate_scale = 2.0;
-		cfg->threshold_scale = 2.0;
-		cfg->threshold_floor = 3.0 / 255.0;
-		cfg->primary_weight = 0.5;
-		cfg->flags = FLIPAA_FLAG_BLOCK2X2;
+		if (preset == FLIPAA_PRESET_HIGH) {
+			/* high: escalate already at twice the threshold, floor 3/255 */
+			cfg->escalate_scale = 2.0;
+			cfg->threshold_floor = 3.0 / 255.0;
+		}
 		break;
 	}
 	return FLIPAA_OK;
@@ -593,24 +586,6 @@ static void row_gradients(const flipaa_frame *fr, const fa_store *st, int x0, in
 	fr->k->gradients(&job);
 }
 
-static uint32_t metric_diff(flipaa_metric m, const uint16_t *a, const uint16_t *b)
-{
-	int32_t d0 = (int32_t)a[0] - b[0], d1 = (int32_t)a[1] - b[1];
-	int32_t d2 = (int32_t)a[2] - b[2], d3 = (int32_t)a[3] - b[3];
-	uint32_t a0 = (uint32_t)(d0 < 0 ? -d0 : d0), a1 = (uint32_t)(d1 < 0 ? -d1 : d1);
-	uint32_t a2 = (uint32_t)(d2 < 0 ? -d2 : d2), a3 = (uint32_t)(d3 < 0 ? -d3 : d3);
-	if (m == FLIPAA_METRIC_SUM)
-		return a0 + a1 + a2 + a3;
-	if (m == FLIPAA_METRIC_MAX) {
-		uint32_t v = a0 > a1 ? a0 : a1;
-		v = v > a2 ? v : a2;
-		return v > a3 ? v : a3;
-	} else {
-		int32_t l = FA_LUMA_R * d0 + FA_LUMA_G * d1 + FA_LUMA_B * d2;
-		return (uint32_t)(l < 0 ? -l : l) + FA_LUMA_ONE * a3;
-	}
-}
-
 /* NEIGHBOUR: the largest difference between a pixel's edge samples and the
  * neighbouring samples on the same edge lines (the next pixel's sample on
  * the same H line, the next row's sample on the same V line).  These catch
@@ -637,7 +612,7 @@ static uint32_t neighbour_gradient(const flipaa_frame *fr, const fa_store *st, i
 			b = &st->s[fa_store_index(st, &q)];
 			if (a->bad || b->bad)
 				continue;
-			v = metric_diff(fr->cfg.metric, a->e, b->e);
+			v = fa_metric_diff(fr->cfg.metric, a->e, b->e);
 			if (v > g)
 				g = v;
 		}
@@ -721,7 +696,7 @@ static uint32_t range_metric(flipaa_metric m, const uint16_t lo[4], const uint16
 		 * true range, so escalation errs towards more samples) */
 		return (uint32_t)(FA_LUMA_R * d[0] + FA_LUMA_G * d[1] + FA_LUMA_B * d[2]) + FA_LUMA_ONE * d[3];
 	}
-	return metric_diff(m, d, z);
+	return fa_metric_diff(m, d, z);
 }
 
 typedef struct fa_scratch {

@@ -22,9 +22,6 @@
 #define FA_LUMA_B 19
 #define FA_LUMA_ONE 256
 
-/* Largest number of samples a pixel can average: 4 primary + 16 + 16. */
-#define FA_MAX_PIXEL_SAMPLES 36
-
 /* One primary sample in a store (FLIPAA_SAMPLE_BYTES bytes). */
 typedef struct fa_sample {
 	float c[5];      /* linear r, g, b, filter, transmit */
@@ -32,6 +29,7 @@ typedef struct fa_sample {
 	uint8_t bad;     /* nonzero: some channel was NaN or infinite */
 	uint8_t pad[3];
 } fa_sample;
+_Static_assert(sizeof(fa_sample) == FLIPAA_SAMPLE_BYTES, "flipaa.h promises this record size");
 
 /* Sample classes: samples on horizontal pixel edges (H), on vertical pixel
  * edges (V) and on 2x2 block centres (C, FLIPTRI only).  A sample is named by
@@ -51,7 +49,6 @@ typedef struct fa_class_range {
 
 /* The primary samples needed by the pixels of one rectangle. */
 typedef struct fa_store {
-	flipaa_rect pix;
 	fa_class_range cls[FA_CLASSES];
 	size_t count;
 	fa_sample *s;
@@ -77,6 +74,26 @@ void fa_sample_owner(flipaa_primary primary, const flipaa_rect *win, const fa_re
 int fa_refine_points(flipaa_refine refine, int i, int j, double *u, double *v, double *stratum);
 /* Deterministic hash of a refinement sample, in [0, 1). */
 double fa_jitter_hash(int i, int j, int level, int s, int axis);
+
+/* The gradient between two encoded colours (r, g, b, t) in integer units:
+ * the specification every kernel follows. */
+static inline uint32_t fa_metric_diff(flipaa_metric m, const uint16_t a[4], const uint16_t b[4])
+{
+	int32_t d0 = (int32_t)a[0] - b[0], d1 = (int32_t)a[1] - b[1];
+	int32_t d2 = (int32_t)a[2] - b[2], d3 = (int32_t)a[3] - b[3];
+	uint32_t a0 = (uint32_t)(d0 < 0 ? -d0 : d0), a1 = (uint32_t)(d1 < 0 ? -d1 : d1);
+	uint32_t a2 = (uint32_t)(d2 < 0 ? -d2 : d2), a3 = (uint32_t)(d3 < 0 ? -d3 : d3);
+	if (m == FLIPAA_METRIC_SUM)
+		return a0 + a1 + a2 + a3;
+	if (m == FLIPAA_METRIC_MAX) {
+		uint32_t v = a0 > a1 ? a0 : a1;
+		v = v > a2 ? v : a2;
+		return v > a3 ? v : a3;
+	} else {
+		int32_t l = FA_LUMA_R * d0 + FA_LUMA_G * d1 + FA_LUMA_B * d2;
+		return (uint32_t)(l < 0 ? -l : l) + FA_LUMA_ONE * a3;
+	}
+}
 
 /* ---- per-ISA kernels --------------------------------------------------- */
 /* Gradient job for n pixels with k primary samples each: encoded channel ch

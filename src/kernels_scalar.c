@@ -11,39 +11,19 @@
  */
 #include "flipaa_impl.h"
 
-static uint32_t absdiff(uint16_t a, uint16_t b)
-{
-	return a > b ? (uint32_t)(a - b) : (uint32_t)(b - a);
-}
-
 void fa_gradients_scalar(const fa_grad_job *job)
 {
 	const int n = job->n, k = job->k, st = job->stride;
-	const uint16_t *e = job->e;
-	int p, a, b;
+	int p, a, b, ch;
 	for (p = 0; p < n; p++) {
+		uint16_t e[4][4];
 		uint32_t gmax = 0, gsum = 0;
+		for (a = 0; a < k; a++)
+			for (ch = 0; ch < 4; ch++)
+				e[a][ch] = job->e[(size_t)(a * 4 + ch) * st + p];
 		for (a = 0; a < k; a++) {
 			for (b = a + 1; b < k; b++) {
-				const uint16_t *ea = e + (size_t)(a * 4) * st + p;
-				const uint16_t *eb = e + (size_t)(b * 4) * st + p;
-				uint32_t d0 = absdiff(ea[0], eb[0]);
-				uint32_t d1 = absdiff(ea[st], eb[st]);
-				uint32_t d2 = absdiff(ea[2 * st], eb[2 * st]);
-				uint32_t d3 = absdiff(ea[3 * st], eb[3 * st]);
-				uint32_t g;
-				if (job->metric == FLIPAA_METRIC_SUM) {
-					g = d0 + d1 + d2 + d3;
-				} else if (job->metric == FLIPAA_METRIC_MAX) {
-					g = d0 > d1 ? d0 : d1;
-					g = g > d2 ? g : d2;
-					g = g > d3 ? g : d3;
-				} else {
-					int32_t l = FA_LUMA_R * ((int32_t)ea[0] - eb[0]) +
-					            FA_LUMA_G * ((int32_t)ea[st] - eb[st]) +
-					            FA_LUMA_B * ((int32_t)ea[2 * st] - eb[2 * st]);
-					g = (uint32_t)(l < 0 ? -l : l) + FA_LUMA_ONE * d3;
-				}
+				uint32_t g = fa_metric_diff(job->metric, e[a], e[b]);
 				gsum += g;
 				if (g > gmax)
 					gmax = g;

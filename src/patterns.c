@@ -81,7 +81,6 @@ void fa_store_ranges(flipaa_primary primary, const flipaa_rect *pix, fa_store *s
 {
 	int x0 = pix->x0, y0 = pix->y0, x1 = pix->x1, y1 = pix->y1;
 	fa_class_range *h = &st->cls[FA_CLASS_H], *v = &st->cls[FA_CLASS_V], *c = &st->cls[FA_CLASS_C];
-	st->pix = *pix;
 	if (primary == FLIPAA_PRIMARY_FLIPTRI) {
 		h->line0 = (y0 + 1) >> 1; h->nlines = (y1 >> 1) - h->line0 + 1;
 		h->pos0 = x0;             h->npos = x1 - x0;
