@@ -253,6 +253,10 @@ def run_povray(povray, scene, args, width, height, out, threads=2, depth=8, time
     """Render scene to out (PNG) and return the parsed statistics."""
     out = os.path.abspath(out)
     os.makedirs(os.path.dirname(out), exist_ok=True)
+    # povray runs in a scratch directory (it reads ./povray.ini), so a
+    # relative binary path given on the command line must be resolved here
+    if os.sep in povray:
+        povray = os.path.abspath(povray)
     with tempfile.TemporaryDirectory(prefix="flipaa-render-") as cwd:
         # later options win: the scene's manifest options may override the
         # thread count (scenes that are deterministic only single-threaded)

@@ -367,6 +367,56 @@ static void nonfinite(void)
 	CHECK(st.pixels_refined == 16);
 }
 
+/* ---- one 1e6 pixel on black ---------------------------------------------- */
+/* Every ray inside pixel (5, 5)'s square, edges included, returns `hot`. */
+static int hot_pixel(const flipaa_trace_args *a)
+{
+	float hot = *(const float *)a->user;
+	int l;
+	for (l = 0; l < 4; l++) {
+		int in = a->x[l] >= 4.5 && a->x[l] <= 5.5 && a->y[l] >= 4.5 && a->y[l] <= 5.5;
+		a->r[l] = a->g[l] = a->b[l] = in ? hot : 0.0f;
+		a->f[l] = a->t[l] = 0.0f;
+	}
+	return 0;
+}
+
+/* Expected: the gradient encoding clamps colours to [0, 1], so a 1e6
+ * highlight moves the mean, the threshold and every refinement decision
+ * exactly as much as a 1.0 one (it cannot drag the frame's threshold up);
+ * the image stays finite, pixels that see none of it stay exactly 0, and
+ * the pixels that do see it get the 1.0 frame's value times 1e6. */
+static void hot_pixel_frame(void)
+{
+	enum { W = 12, H = 10 };
+	flipaa_config cfg;
+	flipaa_stats st1, st6;
+	float img1[W * H * 5], img6[W * H * 5], one = 1.0f, big = 1e6f;
+	uint8_t c1[W * H], c6[W * H];
+	double t1, t6;
+	int p, lit = 0;
+	flipaa_config_preset(&cfg, FLIPAA_PRESET_FAST);
+	memset(&st1, 0, sizeof st1);
+	memset(&st6, 0, sizeof st6);
+	CHECK_STATUS(tu_render(&cfg, W, H, NULL, 4, 4, hot_pixel, &one, img1, c1, &st1, &t1), FLIPAA_OK);
+	CHECK_STATUS(tu_render(&cfg, W, H, NULL, 4, 4, hot_pixel, &big, img6, c6, &st6, &t6), FLIPAA_OK);
+	CHECK(t1 == t6);
+	CHECK(memcmp(c1, c6, sizeof c1) == 0);
+	CHECK(st1.pixels_refined == st6.pixels_refined && st1.pixels_refined > 0);
+	CHECK(st6.nonfinite_samples == 0);
+	for (p = 0; p < W * H; p++) {
+		float a = img1[p * 5], b = img6[p * 5];
+		CHECK(isfinite(b));
+		if (a == 0.0f)
+			CHECK(b == 0.0f);
+		else {
+			CHECK(fabsf(b - 1e6f * a) <= 1e-6f * b);
+			lit++;
+		}
+	}
+	CHECK(img6[(5 * W + 5) * 5] > 0.0f && lit >= 1);
+}
+
 /* ---- bad input ----------------------------------------------------------- */
 static void fail_free(void *opaque, void *p);
 static void bad_input(void)
@@ -589,6 +639,7 @@ int main(void)
 	partial_renders();
 	thresholds();
 	nonfinite();
+	hot_pixel_frame();
 	bad_input();
 	faults();
 	counting();
