@@ -3,6 +3,14 @@
 # flipaa patch series, linked statically against libflipaa.
 #
 # Usage: build-povray.sh --srcdir TOP_SRCDIR --builddir TOP_BUILDDIR
+#                        [--sanitize address|thread]
+#
+# --sanitize builds a second, instrumented POV-Ray for the hard-case tests
+# (tests/povray/sanitize.sh, make check-sanitize): POV-Ray and libflipaa are
+# both compiled with -O0 -g and AddressSanitizer + UndefinedBehaviorSanitizer
+# (address) or ThreadSanitizer (thread), in build/povray-asan or
+# build/povray-tsan beside the normal build, which it leaves alone.  It does
+# not match Debian's binary pixel for pixel (other optimisation).
 #
 # Steps (each one skipped when its result is already there):
 #   1. install missing build dependencies with apt-get (only when root);
@@ -32,10 +40,12 @@ set -eu
 
 srcdir=
 builddir=
+sanitize=
 while [ $# -gt 0 ]; do
 	case "$1" in
 		--srcdir) srcdir=$2; shift 2 ;;
 		--builddir) builddir=$2; shift 2 ;;
+		--sanitize) sanitize=$2; shift 2 ;;
 		-h|--help) sed -n '2,30p' "$0"; exit 0 ;;
 		*) echo "build-povray.sh: unknown argument '$1'" >&2; exit 2 ;;
 	esac
@@ -59,13 +69,32 @@ srccache=$cache/src
 ccache_dir=${FLIPAA_CCACHE_DIR:-$cache/ccache}
 jobs=${FLIPAA_JOBS:-2}
 
-out=$builddir/build/povray
-tree=$out/povray-$pkg_version
-patchdir=$srcdir/patches
-
 compiled_by="flipaa patch series (patches/build-povray.sh)"
 configure_args="--disable-optimiz --without-libsdl --without-x --with-boost-thread=boost_thread --with-libflipaa=flipaa"
 configure_cxxflags=-O2
+configure_ldflags=
+case "$sanitize" in
+	"") out=$builddir/build/povray ;;
+	address)
+		out=$builddir/build/povray-asan
+		san_flags="-fsanitize=address,undefined -fno-omit-frame-pointer"
+		;;
+	thread)
+		out=$builddir/build/povray-tsan
+		san_flags="-fsanitize=thread -fno-omit-frame-pointer"
+		;;
+	*) echo "build-povray.sh: --sanitize takes address or thread, not '$sanitize'" >&2; exit 2 ;;
+esac
+if [ -n "$sanitize" ]; then
+	# -O0: compiles in about half the time of -O1; the tests render small
+	configure_cxxflags="-O0 -g $san_flags"
+	# keep the symbols: sanitizer reports need them
+	configure_args="$configure_args --disable-strip"
+	configure_ldflags=$san_flags
+	compiled_by="$compiled_by, -fsanitize=$sanitize"
+fi
+tree=$out/povray-$pkg_version
+patchdir=$srcdir/patches
 
 start_time=$(date +%s)
 say() { echo "build-povray: [$(($(date +%s) - start_time)) s] $*"; }
@@ -135,7 +164,7 @@ series=$patchdir/series
 patches=$(sed -e 's/#.*//' -e '/^[[:space:]]*$/d' "$series")
 
 stamp=$( {
-	echo "$pkg_version-$deb_revision $configure_args $configure_cxxflags $compiled_by"
+	echo "$pkg_version-$deb_revision $configure_args $configure_cxxflags $configure_ldflags $compiled_by"
 	cat "$0" "$series"
 	for p in $patches; do cat "$patchdir/$p"; done
 } | sha256sum | cut -d' ' -f1)
@@ -160,6 +189,28 @@ fi
 # libflipaa: header and static library at a fixed place inside the tree
 lib=$builddir/src/.libs/libflipaa.a
 header=$srcdir/src/flipaa.h
+if [ -n "$sanitize" ]; then
+	# the instrumented build compiles libflipaa itself, with the same
+	# sanitizer; per-file ISA flags as in src/local.am
+	lib=$out/libflipaa/libflipaa.a
+	mkdir -p "$out/libflipaa"
+	cflags="-std=c11 -ffp-contract=off -fno-fast-math -Wall -Wextra -DFLIPAA_HAVE_X86=1 $configure_cxxflags"
+	objs=
+	for f in flipaa patterns kernels_scalar dispatch kernels_sse2 kernels_sse41; do
+		case $f in
+			kernels_sse2) isa=-msse2 ;;
+			kernels_sse41) isa=-msse4.1 ;;
+			*) isa= ;;
+		esac
+		# shellcheck disable=SC2086
+		gcc $cflags $isa -c "$srcdir/src/$f.c" -o "$out/libflipaa/$f.o" ||
+			die "compiling src/$f.c with -fsanitize=$sanitize failed"
+		objs="$objs $out/libflipaa/$f.o"
+	done
+	rm -f "$lib.new"
+	# shellcheck disable=SC2086
+	ar rcs "$lib.new" $objs && mv "$lib.new" "$lib"
+fi
 [ -f "$lib" ] || die "$lib not found: build libflipaa first (make)"
 mkdir -p "$tree/flipaa/include" "$tree/flipaa/lib"
 if ! cmp -s "$header" "$tree/flipaa/include/flipaa.h"; then
@@ -199,7 +250,8 @@ if [ "$fresh_tree" = yes ] || [ ! -f "$tree/Makefile" ]; then
 	run_configure() {
 		# shellcheck disable=SC2086
 		(cd "$tree" && ./configure $configure_args --cache-file="$1" CXX="$cxx" \
-			CXXFLAGS="$configure_cxxflags" COMPILED_BY="$compiled_by") >"$out/configure.log" 2>&1
+			CXXFLAGS="$configure_cxxflags" LDFLAGS="$configure_ldflags" \
+			COMPILED_BY="$compiled_by") >"$out/configure.log" 2>&1
 	}
 	say "configure"
 	if ! run_configure "$config_cache"; then
