@@ -1,6 +1,6 @@
 #!/bin/sh
 # +AM4 must not depend on how the frame is split up: the same pixels for
-# one or two threads, for render blocks of 8, 16 and 32 pixels, and (with
+# 1, 2 and 4 threads, for render blocks of 8, 16, 32 and 64 pixels, and (with
 # the fixed threshold, which does not depend on the render area) for a full
 # render and partial renders (+SR/+ER rows, +SC/+EC columns, odd borders so
 # pixel parity is exercised) stitched together.
@@ -23,37 +23,44 @@ same() { # a b what
 	if same_pixels "$1.png" "$2.png"; then pass "$3"; else fail "$3: pixels differ"; fi
 }
 
-for preset in fast high; do
-	for mode in frame fixed; do
-		t=$preset-$mode
-		am4 "$t-wt1" +AP$preset +AT$mode +WT1 || continue
-		am4 "$t-wt2" +AP$preset +AT$mode +WT2 &&
-			same "$t-wt1" "$t-wt2" "$preset $mode: +WT1 = +WT2"
-		for bs in 8 16; do
-			am4 "$t-bs$bs" +AP$preset +AT$mode +WT2 +BS$bs &&
-				same "$t-wt2" "$t-bs$bs" "$preset $mode: +BS32 = +BS$bs"
+# the matrix +WT1/2/4 x +BS8/16/32/64 for the default preset in both
+# threshold modes, against +WT1 +BS32; the high preset at the extremes
+for mode in frame fixed; do
+	ref=fast-$mode-wt1-bs32
+	am4 "$ref" +APfast +AT$mode +WT1 +BS32 || continue
+	for wt in 1 2 4; do
+		for bs in 8 16 32 64; do
+			t=fast-$mode-wt$wt-bs$bs
+			[ "$t" = "$ref" ] && continue
+			am4 "$t" +APfast +AT$mode +WT$wt +BS$bs &&
+				same "$ref" "$t" "fast $mode: +WT1 +BS32 = +WT$wt +BS$bs"
 		done
 	done
+	am4 high-$mode-wt1 +APhigh +AT$mode +WT1 +BS32 &&
+	am4 high-$mode-wt4 +APhigh +AT$mode +WT4 +BS8 &&
+		same high-$mode-wt1 high-$mode-wt4 "high $mode: +WT1 +BS32 = +WT4 +BS8"
 done
 
 # the kernel must actually have refined something, or the checks above
 # would hold for any method
-if grep -q "Refined: *0 " fast-frame-wt1.log; then
+if grep -q "Refined: *0 " fast-frame-wt1-bs32.log; then
 	fail "fast frame: no pixel refined, the scene does not exercise +AM4"
 fi
 # and +AM4 must differ from no anti-aliasing
 render "$POVRAY_FLIPAA" noaa.log +I"$scene" +W$W +H$H +FN +Onoaa.png -A
-if same_pixels noaa.png fast-frame-wt1.png; then
+if same_pixels noaa.png fast-frame-wt1-bs32.png; then
 	fail "+AM4 image equals the image without anti-aliasing"
 fi
 
-# full render vs stitched partial renders, fixed threshold
-full=fast-fixed-wt2
-am4 rows1 +APfast +ATfixed +SR1 +ER23 &&
-am4 rows2 +APfast +ATfixed +SR24 +ER51 +BS8 &&
-am4 rows3 +APfast +ATfixed +SR52 +ER$H +WT1 &&
-	oiiotool rows1.png rows2.png --add rows3.png --add -d uint8 -o rows.png &&
-	same "$full" rows "full render = stitched +SR/+ER strips"
+# full render vs four stitched strips (+SR/+ER), fixed threshold, each
+# strip with other threads and blocks; odd borders exercise pixel parity
+full=fast-fixed-wt1-bs32
+am4 rows1 +APfast +ATfixed +SR1 +ER17 +WT2 &&
+am4 rows2 +APfast +ATfixed +SR18 +ER36 +BS8 +WT4 &&
+am4 rows3 +APfast +ATfixed +SR37 +ER51 +WT1 +BS64 &&
+am4 rows4 +APfast +ATfixed +SR52 +ER$H +WT2 +BS16 &&
+	oiiotool rows1.png rows2.png --add rows3.png --add rows4.png --add -d uint8 -o rows.png &&
+	same "$full" rows "full render = 4 stitched +SR/+ER strips"
 am4 cols1 +APfast +ATfixed +SC1 +EC37 &&
 am4 cols2 +APfast +ATfixed +SC38 +EC$W +BS16 &&
 	oiiotool cols1.png cols2.png --add -d uint8 -o cols.png &&
