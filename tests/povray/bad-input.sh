@@ -77,27 +77,28 @@ else
 	fail "1-pixel render area: exit $? $(tail -n 1 one.log)"
 fi
 
-# a user abort (SIGINT) during a long +AM4 render reaches the trace callback
-# as an exception from Cooperate(): it must end the render cleanly, not crash
-"$POVRAY_FLIPAA" -D +I"$scene" +W800 +H600 +FN +Oabort.png +A +AM4 +APhigh +WT1 >abort.log 2>&1 &
-pid=$!
-tries=0
-while ! grep -q "Rendered\|Rendering" abort.log 2>/dev/null && [ $tries -lt 100 ]; do
-	sleep 0.1
-	tries=$((tries + 1))
+# a scene with a parse error and a missing scene file: POV-Ray's own
+# message, a nonzero exit, no crash and no image
+printf '#version 3.7;\nsphere { <0, 0, 0>, 1 pigment { colr rgb 1 } }\n' >parse_error.pov
+for case in "parse error:parse_error.pov:Parse Error" "missing scene:no_such_scene.pov:Cannot open"; do
+	what=${case%%:*}
+	rest=${case#*:}
+	file=${rest%%:*}
+	msg=${rest#*:}
+	rm -f bad.png
+	render "$POVRAY_FLIPAA" bad.log +I"$file" +W16 +H12 +FN +Obad.png +A +AM4
+	rc=$?
+	if [ "$rc" -eq 0 ] || [ "$rc" -gt 128 ]; then
+		fail "$what: exit $rc"
+	elif ! grep -q "$msg" bad.log; then
+		fail "$what: exit $rc but no '$msg' message: $(tail -n 2 bad.log)"
+	elif [ -e bad.png ]; then
+		fail "$what: an image was written"
+	else
+		pass "$what: exit $rc, '$(grep -m 1 "$msg" bad.log | cut -c1-70)', no image"
+	fi
 done
-sleep 0.5
-kill -INT $pid 2>/dev/null
-wait $pid
-rc=$?
-if [ "$rc" -gt 128 ]; then
-	fail "SIGINT during render: crashed (exit $rc)"
-	tail -n 5 abort.log
-elif grep -qi "cancel\|abort" abort.log; then
-	pass "SIGINT during render ends it cleanly (exit $rc)"
-else
-	fail "SIGINT during render: exit $rc, no cancel message (did the render finish first?)"
-	tail -n 5 abort.log
-fi
+
+# SIGINT during each pass: tests/povray/interrupt.sh
 
 finish
