@@ -65,6 +65,15 @@ interrupt() {
 	done
 	wait "$_pid"
 	_rc=$?
+	# a busy machine can make POV-Ray's frontend give up before the render
+	# starts (see render() in common.sh): try once more
+	if [ "$_sent" = no ] && [ "${_retried:-no}" = no ] &&
+	   grep -q "Timed out waiting for worker thread startup" int$_pass.log; then
+		echo "note: POV-Ray startup timed out (busy machine), retrying once"
+		_retried=yes
+		interrupt "$_pass"
+		return
+	fi
 	if [ "$_sent" = no ]; then
 		fail "pass $_pass: the render ended (exit $_rc) before pass $_pass showed 3 progress lines"
 		return
@@ -102,7 +111,9 @@ interrupt() {
 	fi
 }
 
+_retried=no
 interrupt 1
+_retried=no
 interrupt 2
 
 finish
