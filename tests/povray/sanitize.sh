@@ -13,8 +13,10 @@
 #   reports are counted and summarised, with stock +AM2 beside them.
 #   AddressSanitizer + UBSan, every corpus scene but the slow ones at
 #   80x60, +AM4 fast / high / paper-quad / fixed threshold and a sample
-#   map: every render exits 0, and no ASan, UBSan or leak report is about
-#   our code; reports about stock code are listed the same way.
+#   map: every render writes its 80x60 image and exits 0 or with a report
+#   about stock code only (POV-Ray 3.7 leaks about 1 KB in its option
+#   parsing, which LeakSanitizer reports at every exit), and no ASan, UBSan
+#   or leak report is about our code; the stock reports are summarised.
 . "${top_srcdir:-$(dirname "$0")/../..}/tests/povray/common.sh"
 
 POVRAY_TSAN=${POVRAY_TSAN:-$top_builddir/build/povray-tsan/bin/povray}
@@ -183,6 +185,8 @@ while IFS='	' read -r name path opts tags; do
 		if [ "$1" -gt 0 ]; then
 			fail "asan $name $tag: $1 report(s) about our code:"
 			head -n 60 "logs/$run.ours"
+		elif [ "$(image_size "$run.png")" != "80 60" ]; then
+			fail "asan $name $tag: no 80x60 image (exit $rc): $(tail -n 2 logs/$run.out)"
 		elif [ "$rc" -ne 0 ] && [ "$2" -eq 0 ]; then
 			fail "asan $name $tag: exit $rc without a sanitizer report: $(tail -n 2 logs/$run.out)"
 		elif [ "$rc" -ne 0 ]; then
