@@ -46,7 +46,7 @@ while [ $# -gt 0 ]; do
 		--srcdir) srcdir=$2; shift 2 ;;
 		--builddir) builddir=$2; shift 2 ;;
 		--sanitize) sanitize=$2; shift 2 ;;
-		-h|--help) sed -n '2,30p' "$0"; exit 0 ;;
+		-h|--help) sed -n '2,37p' "$0"; exit 0 ;;
 		*) echo "build-povray.sh: unknown argument '$1'" >&2; exit 2 ;;
 	esac
 done
@@ -86,7 +86,7 @@ case "$sanitize" in
 	*) echo "build-povray.sh: --sanitize takes address or thread, not '$sanitize'" >&2; exit 2 ;;
 esac
 if [ -n "$sanitize" ]; then
-	# -O0: compiles in about half the time of -O1; the tests render small
+	# -O0: the quickest to compile; the tests only render small images
 	configure_cxxflags="-O0 -g $san_flags"
 	# keep the symbols: sanitizer reports need them
 	configure_args="$configure_args --disable-strip"

@@ -2,7 +2,7 @@
 # The instrumented POV-Ray builds (patches/build-povray.sh --sanitize) on
 # +AM4: ThreadSanitizer with +WT4, AddressSanitizer + UBSan on the corpus.
 # Run by `make check-sanitize`, which builds both binaries first (slow: two
-# more POV-Ray builds, then about ten minutes of rendering).
+# more POV-Ray builds, then 10-15 minutes of rendering on 2 cores).
 #
 # Expected behaviour:
 #   ThreadSanitizer, +WT4 +BS8 on two scenes, +AM4 in frame, fixed and

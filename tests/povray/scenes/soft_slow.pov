@@ -1,6 +1,7 @@
-// soft_slow.pov - edges and a soft shadow from a 12x12 area light: slow enough
-// per pixel (about 30x edges.pov) that each pass of +AM4 lasts seconds
-// at a small size, for the tests that interrupt a render mid-pass.
+// soft_slow.pov - edges and a soft shadow from a 12x12 area light: slow
+// enough per pixel that each pass of +AM4 lasts about a second or more at
+// 320x240 (measured: presample 1.2 s, whole trace 4.0 s on 2 threads of a
+// loaded 2-core machine), for the tests that interrupt a render mid-pass.
 #version 3.7;
 global_settings { assumed_gamma 1.0 }
 
