@@ -55,15 +55,17 @@ static int trace_two_tone(const flipaa_trace_args *a)
 	return 0;
 }
 
-/* differing pairs among the three primary samples of every pixel */
-static uint64_t differing_pairs(int w, int h)
+/* differing pairs among the three primary samples of every pixel; if
+ * naive is given, also the running single-precision sum of g x (each
+ * pixel's differing pairs), row by row */
+static uint64_t differing_pairs(int w, int h, float g, float *naive)
 {
 	uint64_t k = 0;
 	int i, j, n, p, q;
 	double u[4], v[4];
 	for (j = 0; j < h; j++)
 		for (i = 0; i < w; i++) {
-			int c[4];
+			int c[4], kp = 0;
 			n = flipaa_primary_points(FLIPAA_PRIMARY_FLIPTRI, i, j, u, v);
 			if (n != 3) {
 				tu_failures++;
@@ -73,7 +75,10 @@ static uint64_t differing_pairs(int w, int h)
 				c[p] = two_tone(i - 0.5 + u[p], j - 0.5 + v[p]);
 			for (p = 0; p < n; p++)
 				for (q = p + 1; q < n; q++)
-					k += c[p] != c[q];
+					kp += c[p] != c[q];
+			k += (uint64_t)kp;
+			if (naive)
+				*naive += g * (float)kp;
 		}
 	return k;
 }
@@ -134,18 +139,17 @@ int main(int argc, char **argv)
 	uint64_t k_small, k_big, pairs;
 	double g, want, m1, m2, rel;
 	float naive = 0.0f;
-	int i, j;
 
 	if (size < 64 || size > 16384) {
 		fprintf(stderr, "usage: test_bigframe [SIZE], SIZE in 64..16384\n");
 		return 99;
 	}
 	/* G, the gradient of one differing pair, from a 64x64 frame */
-	k_small = differing_pairs(64, 64);
+	k_small = differing_pairs(64, 64, 0.0f, NULL);
 	CHECK(k_small > 0);
 	g = frame_mean(64, 64, 16, 16, 1) * (3.0 * 64 * 64) / (double)k_small;
 
-	k_big = differing_pairs(size, size);
+	k_big = differing_pairs(size, size, (float)g, &naive);
 	pairs = 3ull * (uint64_t)size * (uint64_t)size;
 	want = g * (double)k_big / (double)pairs;
 	m1 = frame_mean(size, size, 256, 256, 2);
@@ -160,16 +164,7 @@ int main(int argc, char **argv)
 	CHECK(rel <= 1e-14);
 	CHECK(memcmp(&m1, &m2, sizeof m1) == 0);
 
-	/* the same gradients added up in single precision, row by row */
-	for (j = 0; j < size; j++)
-		for (i = 0; i < size; i++) {
-			double u[4], v[4];
-			int c[3], p;
-			flipaa_primary_points(FLIPAA_PRIMARY_FLIPTRI, i, j, u, v);
-			for (p = 0; p < 3; p++)
-				c[p] = two_tone(i - 0.5 + u[p], j - 0.5 + v[p]);
-			naive += (float)g * (float)((c[0] != c[1]) + (c[1] != c[2]) + (c[0] != c[2]));
-		}
+	/* the same gradients added up in single precision (differing_pairs) */
 	printf("      a float running sum would give %.9g (relative error %.3g)\n",
 	       (double)naive / (double)pairs, fabs((double)naive / (double)pairs - want) / want);
 	TU_DONE();
