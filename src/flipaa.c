@@ -97,24 +97,32 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 		break;
 	case FLIPAA_PRESET_FAST:
 	case FLIPAA_PRESET_HIGH:
-		/* Tuned on dense-field playback of nine Debian example scenes
-		 * (README, "How the presets were chosen"): decisions per aligned
-		 * 2x2 block catch what one pixel's three samples miss; twice the
-		 * frame mean with a visible floor (6/255 summed over r, g, b) keeps
-		 * flat and noisy frames from refining; border-sitting primary
-		 * samples count half in refined pixels; 16 N-rooks samples more
-		 * where a refined pixel's seven samples still differ by over four
-		 * times the threshold (the strongest edges, where the error is). */
+		/* Tuned on dense-field playback of nine Debian example scenes and
+		 * confirmed in POV-Ray on the corpus (README, "How the presets were
+		 * chosen"): decisions per aligned 2x2 block catch what one pixel's
+		 * three samples miss; twice the frame mean with a visible floor
+		 * (6/255 summed over r, g, b) keeps flat and noisy frames from
+		 * refining; border-sitting primary samples count half in refined
+		 * pixels; 16 N-rooks samples more where a refined pixel's samples
+		 * still differ (the strongest edges, where the error is). */
 		cfg->primary = FLIPAA_PRIMARY_FLIPTRI;
 		cfg->refine = FLIPAA_REFINE_RGSS4;
 		cfg->escalate = FLIPAA_REFINE_NROOKS16;
-		cfg->escalate_scale = 4.0;
 		cfg->threshold_scale = 2.0;
 		cfg->threshold_floor = 6.0 / 255.0;
 		cfg->primary_weight = 0.5;
 		cfg->flags = FLIPAA_FLAG_BLOCK2X2;
-		if (preset == FLIPAA_PRESET_HIGH) {
-			/* high: escalate already at twice the threshold, floor 3/255 */
+		if (preset == FLIPAA_PRESET_FAST) {
+			/* fast: only the quadrants that two nearby samples differing
+			 * by over 3 x the threshold run through (at 320x240: +1.1 dB
+			 * median on the example scenes at the rays/px of whole-pixel
+			 * escalation at 4 x the seven samples' range) */
+			cfg->flags |= FLIPAA_FLAG_QUADRANTS;
+			cfg->escalate_scale = 3.0;
+		} else {
+			/* high: whole pixels, already at twice the threshold over the
+			 * seven samples' range (quadrants measured no better here);
+			 * floor 3/255 */
 			cfg->escalate_scale = 2.0;
 			cfg->threshold_floor = 3.0 / 255.0;
 		}
@@ -279,6 +287,11 @@ flipaa_status flipaa_frame_create(const flipaa_config *cfg, int width, int heigh
 	f->inv_gamma = (float)(1.0 / cfg->gamma);
 	atomic_init(&f->grad_sum, 0);
 	atomic_init(&f->grad_count, 0);
+	if (cfg->flags & FLIPAA_FLAG_QUADRANTS) {
+		int par;
+		for (par = 0; par < 4; par++)
+			fa_quadrant_layout(cfg, par & 1, par >> 1, &f->quad[par]);
+	}
 
 	if (cfg->threshold_mode == FLIPAA_THRESHOLD_FRAME) {
 		size_t bytes;
@@ -682,6 +695,122 @@ static flipaa_status refine_pixel(const flipaa_frame *fr, const fa_tracer *tr, i
 	return FLIPAA_OK;
 }
 
+/* FLIPAA_FLAG_QUADRANTS: refine pixel (i, j) with the first level, then
+ * escalate only the quadrants that a differing pair of nearby samples runs
+ * through (fa_qlayout), tracing just those quadrants' escalation samples.
+ * The refinement samples are combined as a stratified box filter: each
+ * quadrant's samples are averaged and the quadrants weigh the same, so a
+ * quadrant with more samples does not pull the pixel towards its colour.
+ * *rsum gets m x the sum of the quadrant means and *rcount m x the number
+ * of quadrants with a good sample, m being the largest quadrant count: with
+ * every quadrant escalated (or none) that is exactly the plain sum and
+ * count of all samples.  Returns the status; *nsamples = good refinement
+ * samples, *escalated = nonzero if any quadrant was escalated. */
+static flipaa_status refine_by_quadrant(const flipaa_frame *fr, const fa_tracer *tr, int i, int j,
+                                        const fa_sample *const prim[4], int k,
+                                        float rsum[5], float *rcount, int *nsamples,
+                                        int *escalated)
+{
+	const flipaa_config *cfg = &fr->cfg;
+	const fa_qlayout *lay = &fr->quad[(i & 1) | ((j & 1) << 1)];
+	double u[16], v[16], stratum;
+	fa_sample s1[16];
+	float qsum[4][5];
+	int qn[4] = { 0, 0, 0, 0 };
+	int n1 = 0, n2, s, l, ch, q, m, level;
+	unsigned esc = 0;
+
+	memset(qsum, 0, sizeof qsum);
+	*nsamples = 0;
+	*escalated = 0;
+	for (level = 1; level <= 2; level++) {
+		flipaa_refine pattern = level == 1 ? cfg->refine : cfg->escalate;
+		int pick[16], npick = 0, base;
+		if (level == 2) {
+			/* which quadrants an edge runs through */
+			const fa_sample *all[FA_QSLOTS];
+			int p;
+			if (pattern == FLIPAA_REFINE_NONE)
+				break;
+			for (s = 0; s < k; s++)
+				all[s] = prim[s];
+			for (s = 0; s < n1; s++)
+				all[k + s] = &s1[s];
+			for (p = 0; p < lay->npairs; p++) {
+				const fa_sample *a = all[lay->pair[p].a], *b = all[lay->pair[p].b];
+				if (a->bad || b->bad || (esc | lay->pair[p].mask) == esc)
+					continue;
+				if ((uint64_t)fa_metric_diff(cfg->metric, a->e, b->e) > fr->te)
+					esc |= lay->pair[p].mask;
+			}
+			/* three flagged quadrants escalate the whole pixel: a lone
+			 * unflagged quadrant's one sample would otherwise weigh as
+			 * much as five, which measured worse on moire (README) */
+			if (esc == 7 || esc == 11 || esc == 13 || esc == 14)
+				esc = 15;
+			if (!esc)
+				break;
+			*escalated = 1;
+		}
+		n2 = fa_refine_points(pattern, i, j, u, v, &stratum);
+		for (s = 0; s < n2; s++)
+			if (level == 1 || (esc >> lay->quad2[s]) & 1u)
+				pick[npick++] = s;
+		if (level == 1)
+			n1 = n2;
+		for (base = 0; base < npick; base += 4) {
+			fa_packet p;
+			for (l = 0; l < 4; l++) {
+				double du = 0.0, dv = 0.0;
+				if (base + l >= npick) {
+					p.valid[l] = 0;
+					p.x[l] = p.y[l] = 0.0;
+					continue;
+				}
+				s = pick[base + l];
+				if (cfg->jitter > 0.0) {
+					du = cfg->jitter * stratum * (fa_jitter_hash(i, j, level, s, 0) - 0.5);
+					dv = cfg->jitter * stratum * (fa_jitter_hash(i, j, level, s, 1) - 0.5);
+				}
+				p.valid[l] = -1;
+				p.x[l] = i - 0.5 + u[s] + du;
+				p.y[l] = j - 0.5 + v[s] + dv;
+			}
+			if (trace_packet(tr, &p, level == 1 ? FLIPAA_RAYS_REFINE : FLIPAA_RAYS_ESCALATE))
+				return FLIPAA_ERROR_ABORTED;
+			for (l = 0; l < 4 && base + l < npick; l++) {
+				fa_sample tmp, *smp = level == 1 ? &s1[pick[base + l]] : &tmp;
+				s = pick[base + l];
+				fill_sample(fr, smp, p.r[l], p.g[l], p.b[l], p.f[l], p.t[l]);
+				if (smp->bad) {
+					tr->stats->nonfinite_samples++;
+					continue;
+				}
+				q = level == 1 ? lay->quad1[s] : lay->quad2[s];
+				for (ch = 0; ch < 5; ch++)
+					qsum[q][ch] = qsum[q][ch] + smp->c[ch];
+				qn[q]++;
+				(*nsamples)++;
+			}
+		}
+	}
+	m = 0;
+	for (q = 0; q < 4; q++)
+		if (qn[q] > m)
+			m = qn[q];
+	for (ch = 0; ch < 5; ch++)
+		rsum[ch] = 0.0f;
+	*rcount = 0.0f;
+	for (q = 0; q < 4; q++) {
+		if (qn[q] == 0)
+			continue;
+		for (ch = 0; ch < 5; ch++)
+			rsum[ch] = rsum[ch] + (qn[q] == m ? qsum[q][ch] : qsum[q][ch] * ((float)m / (float)qn[q]));
+		*rcount = *rcount + (float)m;
+	}
+	return FLIPAA_OK;
+}
+
 /* The sample range of a refined pixel in metric units: the metric applied
  * to (hi - lo) per channel. */
 static uint32_t range_metric(flipaa_metric m, const uint16_t lo[4], const uint16_t hi[4])
@@ -881,8 +1010,10 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 			float acc1[5] = { 0, 0, 0, 0, 0 }, acc2[5] = { 0, 0, 0, 0, 0 };
 			uint8_t ex = sc.exceed[(size_t)(j - dec.y0) * dw + (x - dec.x0)];
 			k = fa_pixel_refs(cfg->primary, x, j, refs);
+			const fa_sample *prim[4] = { NULL, NULL, NULL, NULL };
 			for (s = 0; s < k; s++) {
 				const fa_sample *smp = &st->s[fa_store_index(st, &refs[s])];
+				prim[s] = smp;
 				for (ch = 0; ch < 5; ch++)
 					sc.pc[(s * 5 + ch) * tw + p] = smp->bad ? 0.0f : smp->c[ch];
 				if (!smp->bad) {
@@ -893,6 +1024,28 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 					}
 					have = 1;
 				}
+			}
+			if (ex && cfg->refine != FLIPAA_REFINE_NONE && (cfg->flags & FLIPAA_FLAG_QUADRANTS)) {
+				float rcount;
+				int escalated;
+				status = refine_by_quadrant(frame, &tr, x, j, prim, k, acc1, &rcount, &accn, &escalated);
+				if (status != FLIPAA_OK)
+					goto done;
+				local.pixels_refined++;
+				if (escalated)
+					local.pixels_escalated++;
+				for (ch = 0; ch < 5; ch++)
+					sc.rsum[ch * tw + p] = acc1[ch];
+				if (accn > 0) {
+					sc.pw[p] = (float)cfg->primary_weight;
+					sc.count[p] = (float)good * sc.pw[p] + rcount;
+				} else {
+					sc.pw[p] = 1.0f;
+					sc.count[p] = (float)good;
+				}
+				if (counts)
+					sc.counts[(size_t)(j - tile->y0) * tw + p] = (uint8_t)(good + accn);
+				continue;
 			}
 			if (ex && cfg->refine != FLIPAA_REFINE_NONE) {
 				status = refine_pixel(frame, &tr, x, j, cfg->refine, 1, acc1, &accn, &have, lo, hi);

@@ -190,7 +190,13 @@ typedef enum flipaa_metric {
 #define FLIPAA_FLAG_NEIGHBOUR 0x2u /* also compare each pixel's primary
                                       samples with the nearest unshared
                                       samples of its 4 neighbours */
-#define FLIPAA_FLAGS_ALL      0x3u
+#define FLIPAA_FLAG_QUADRANTS 0x4u /* escalate per pixel quadrant: only the
+                                      quadrants that a differing pair of
+                                      nearby samples crosses get their share
+                                      of the escalation pattern, and a refined
+                                      pixel is the mean of its quadrants'
+                                      means (a stratified box filter) */
+#define FLIPAA_FLAGS_ALL      0x7u
 
 typedef enum flipaa_isa {
 	FLIPAA_ISA_AUTO   = 0, /* widest available; env FLIPAA_ISA=scalar|sse2|sse41 overrides */

@@ -138,6 +138,25 @@ void fa_resolve_sse41(const fa_resolve_job *job);
  * Returns NULL if the request cannot be met. */
 const fa_kernels *fa_select_kernels(flipaa_isa want);
 
+/* ---- per-quadrant escalation (FLIPAA_FLAG_QUADRANTS) -------------------- */
+/* A refined pixel's primary samples (slots 0..k-1) and first-level samples
+ * (slots k..k+n1-1), paired where they lie within FA_QPAIR_DIST px of each
+ * other; mask = the pixel quadrants (bit q, q = right + 2 * lower) the
+ * segment between the two crosses.  One layout per pixel parity. */
+#define FA_QPAIR_DIST 0.65
+#define FA_QSLOTS 20
+typedef struct fa_qpair {
+	uint8_t a, b, mask;
+} fa_qpair;
+typedef struct fa_qlayout {
+	int npairs;
+	fa_qpair pair[FA_QSLOTS * (FA_QSLOTS - 1) / 2];
+	uint8_t quad1[16];   /* quadrant of each first-level sample */
+	uint8_t quad2[16];   /* quadrant of each escalation sample */
+} fa_qlayout;
+/* patterns.c: the layout of pixel parity (i & 1, j & 1). */
+void fa_quadrant_layout(const flipaa_config *cfg, int i_odd, int j_odd, fa_qlayout *out);
+
 /* ---- the frame --------------------------------------------------------- */
 struct flipaa_frame {
 	flipaa_config cfg;
@@ -155,6 +174,7 @@ struct flipaa_frame {
 	uint64_t te;              /* escalate when range > te */
 	double prev_mean;
 	int have_prev;
+	fa_qlayout quad[4];       /* FLIPAA_FLAG_QUADRANTS: by parity i&1 | (j&1)<<1 */
 
 	atomic_uint_fast64_t grad_sum;   /* exact: integer gradient units */
 	atomic_uint_fast64_t grad_count;

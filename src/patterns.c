@@ -34,6 +34,8 @@
  */
 #include "flipaa_impl.h"
 
+#include <string.h>
+
 static int clampi(int v, int lo, int hi)
 {
 	return v < lo ? lo : (v > hi ? hi : v);
@@ -158,6 +160,75 @@ int fa_refine_points(flipaa_refine refine, int i, int j, double *u, double *v, d
 			v[s] = 1.0 - v[s];
 	}
 	return n;
+}
+
+/* Whether a stretch of positive length of the segment from (u0, v0) by
+ * (du, dv) lies in the closed box [x0, x1] x [y0, y1] (Liang-Barsky
+ * clipping): a segment that only touches a box at one point does not count,
+ * one running along a box side does. */
+static int segment_meets_box(double u0, double v0, double du, double dv,
+                             double x0, double x1, double y0, double y1)
+{
+	double p[4] = { -du, du, -dv, dv };
+	double q[4] = { u0 - x0, x1 - u0, v0 - y0, y1 - v0 };
+	double t0 = 0.0, t1 = 1.0;
+	int e;
+	for (e = 0; e < 4; e++) {
+		if (p[e] == 0.0) {
+			if (q[e] < 0.0)
+				return 0;      /* parallel to this side and outside it */
+		} else {
+			double t = q[e] / p[e];
+			if (p[e] < 0.0) {
+				if (t > t0) t0 = t;
+			} else {
+				if (t < t1) t1 = t;
+			}
+		}
+	}
+	return t0 < t1;
+}
+
+static int quadrant_of(double u, double v)
+{
+	return (u >= 0.5 ? 1 : 0) + (v >= 0.5 ? 2 : 0);
+}
+
+void fa_quadrant_layout(const flipaa_config *cfg, int i_odd, int j_odd, fa_qlayout *out)
+{
+	double u[FA_QSLOTS], v[FA_QSLOTS], ru[16], rv[16], stratum;
+	int k = 0, n1, n2, a, b, s;
+	memset(out, 0, sizeof *out);
+	k = flipaa_primary_points(cfg->primary, i_odd, j_odd, u, v);
+	n1 = fa_refine_points(cfg->refine, i_odd, j_odd, ru, rv, &stratum);
+	for (s = 0; s < n1; s++) {
+		u[k + s] = ru[s];
+		v[k + s] = rv[s];
+		out->quad1[s] = (uint8_t)quadrant_of(ru[s], rv[s]);
+	}
+	n2 = fa_refine_points(cfg->escalate, i_odd, j_odd, ru, rv, &stratum);
+	for (s = 0; s < n2; s++)
+		out->quad2[s] = (uint8_t)quadrant_of(ru[s], rv[s]);
+	/* the quadrants each short segment runs through: where two samples
+	 * differ, an edge crosses the segment between them */
+	for (a = 0; a < k + n1; a++) {
+		for (b = a + 1; b < k + n1; b++) {
+			double du = u[b] - u[a], dv = v[b] - v[a];
+			unsigned m = 0;
+			int q;
+			if (du * du + dv * dv > FA_QPAIR_DIST * FA_QPAIR_DIST)
+				continue;
+			for (q = 0; q < 4; q++) {
+				double x0 = (q & 1) ? 0.5 : 0.0, y0 = (q & 2) ? 0.5 : 0.0;
+				if (segment_meets_box(u[a], v[a], du, dv, x0, x0 + 0.5, y0, y0 + 0.5))
+					m |= 1u << q;
+			}
+			out->pair[out->npairs].a = (uint8_t)a;
+			out->pair[out->npairs].b = (uint8_t)b;
+			out->pair[out->npairs].mask = (uint8_t)m;
+			out->npairs++;
+		}
+	}
 }
 
 double fa_jitter_hash(int i, int j, int level, int s, int axis)

@@ -474,7 +474,15 @@ static flipaa_status fz_render_frame(fz_run *r)
 			FZ_CHECK(s.pixels_refined <= s.pixels);
 			FZ_CHECK(s.pixels_escalated <= s.pixels_refined);
 			FZ_CHECK(s.refine_rays == s.pixels_refined * (uint64_t)fz_points(cfg->refine));
-			FZ_CHECK(s.escalate_rays == s.pixels_escalated * (uint64_t)fz_points(cfg->escalate));
+			if (cfg->flags & FLIPAA_FLAG_QUADRANTS) {
+				/* one to four quadrants' quarter of the pattern each */
+				uint64_t quarter = (uint64_t)fz_points(cfg->escalate) / 4;
+				FZ_CHECK(s.escalate_rays <= s.pixels_escalated * 4 * quarter);
+				FZ_CHECK(s.escalate_rays >= s.pixels_escalated * quarter);
+				FZ_CHECK(quarter == 0 || s.escalate_rays % quarter == 0);
+			} else {
+				FZ_CHECK(s.escalate_rays == s.pixels_escalated * (uint64_t)fz_points(cfg->escalate));
+			}
 			if (!frame_mode)
 				FZ_CHECK(s.primary_rays >= flipaa_unique_primary_samples(cfg->primary, t));
 		}

@@ -47,7 +47,7 @@ const char *kUsage =
 	"  --budget X      FRAME mode: refine the share X of pixels with the largest gradients\n"
 	"  --primary-weight W  weight of primary samples in refined pixels (0..1)\n"
 	"  --metric sum|max|luma  --gamma G  --jitter J  --transmit\n"
-	"  --block2x2  --neighbour  --no-flags  --isa auto|scalar|sse2|sse41\n"
+	"  --block2x2  --neighbour  --quadrants  --no-flags  --isa auto|scalar|sse2|sse41\n"
 	"  --threads N      tiles rendered by N threads (default 1)\n"
 	"  --tile N         tile size in pixels (default 32)\n"
 	"output\n"
@@ -268,6 +268,7 @@ int main(int argc, char **argv)
 			else usage_error("bad --metric " + s);
 		} else if (a == "--block2x2") { ov.flags = true; ov.v.flags |= FLIPAA_FLAG_BLOCK2X2; }
 		else if (a == "--neighbour") { ov.flags = true; ov.v.flags |= FLIPAA_FLAG_NEIGHBOUR; }
+		else if (a == "--quadrants") { ov.flags = true; ov.v.flags |= FLIPAA_FLAG_QUADRANTS; }
 		else if (a == "--no-flags") { ov.flags = true; ov.v.flags = 0; }
 		else if (a == "--isa") {
 			std::string s = val();

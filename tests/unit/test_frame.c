@@ -314,6 +314,97 @@ static void thresholds(void)
 	}
 }
 
+/* ---- per-quadrant escalation -------------------------------------------- */
+typedef struct esc_rec {
+	int shape;                        /* 0: edge at x = 2.3, 1: spot */
+	int esc_rays, esc_right, esc_left;
+} esc_rec;
+
+static int edge_or_spot(const flipaa_trace_args *a)
+{
+	esc_rec *r = (esc_rec *)a->user;
+	int l;
+	for (l = 0; l < 4; l++) {
+		float v;
+		double dx = a->x[l] - 2.5, dy = a->y[l] - 0.5;
+		if (!a->valid[l])
+			continue;
+		if (r->shape == 0)
+			v = a->x[l] > 2.3 ? 1.0f : 0.0f;
+		else
+			v = dx * dx + dy * dy < 0.2 * 0.2 ? 1.0f : 0.5f;
+		a->r[l] = a->g[l] = a->b[l] = v;
+		a->f[l] = a->t[l] = 0.0f;
+		if (a->kind == FLIPAA_RAYS_ESCALATE) {
+			r->esc_rays++;
+			if (a->x[l] > 2.0)
+				r->esc_right++;
+			else
+				r->esc_left++;
+		}
+	}
+	return 0;
+}
+
+static void quadrants(void)
+{
+	flipaa_config cfg;
+	flipaa_stats st;
+	float img[6 * 4 * 5];
+	esc_rec r;
+	int i, j;
+	flipaa_config_preset(&cfg, FLIPAA_PRESET_PAPER_TRI);
+	cfg.gamma = 1.0;
+	cfg.threshold_mode = FLIPAA_THRESHOLD_FIXED;
+	cfg.threshold_fixed = 0.5;
+	cfg.escalate = FLIPAA_REFINE_NROOKS16;
+	cfg.escalate_scale = 1.0;
+	cfg.primary_weight = 0.5;
+	cfg.flags = FLIPAA_FLAG_QUADRANTS;
+
+	/* A white spot of radius 0.2 on grey 0.5, on the shared centre sample of the block of
+	 * pixels 2..3 x 0..1: in each of the four pixels only the pairs from
+	 * that corner sample differ, and they run through the two quadrants
+	 * next to it: 2 x 4 of the 16 N-rooks samples. */
+	memset(&st, 0, sizeof st);
+	memset(&r, 0, sizeof r);
+	r.shape = 1;
+	CHECK_STATUS(tu_render(&cfg, 6, 4, NULL, 6, 4, edge_or_spot, &r, img, NULL, &st, NULL), FLIPAA_OK);
+	CHECK(st.pixels_refined == 4 && st.pixels_escalated == 4);
+	CHECK(st.escalate_rays == 4 * 8 && r.esc_rays == 4 * 8);
+	/* stratified box: the four quadrant means (0.5, 0.5, 0.5 and, with one
+	 * of its five samples in the spot, 0.6) weigh 5 each, the three primary
+	 * samples (the corner one white) 1/2 each: (1 + 10.5) / (1.5 + 20);
+	 * equal weights for the 12 samples would give 7.5 / 13.5 */
+	for (j = 0; j < 2; j++)
+		for (i = 2; i < 4; i++)
+			CHECK(fabsf(img[(j * 6 + i) * 5] - 11.5f / 21.5f) < 1e-6f);
+	CHECK(img[(0 * 6 + 1) * 5] == 0.5f && img[(2 * 6 + 2) * 5] == 0.5f);
+
+	/* An edge at x = 2.3 runs through the right-hand quadrants of pixel
+	 * 2 (x 1.5..2.5); the rotated grid's upper (or lower) pair flags one
+	 * left-hand quadrant too, and three flagged quadrants escalate the
+	 * whole pixel: 16 samples, 8 on each side of x = 2. */
+	memset(&st, 0, sizeof st);
+	memset(&r, 0, sizeof r);
+	CHECK_STATUS(tu_render(&cfg, 6, 4, NULL, 6, 4, edge_or_spot, &r, img, NULL, &st, NULL), FLIPAA_OK);
+	CHECK(st.pixels_refined == 4 && st.pixels_escalated == 4);
+	CHECK(st.escalate_rays == 4 * 16 && r.esc_right == 4 * 8 && r.esc_left == 4 * 8);
+	/* 4 of the 20 refinement samples and 1 of 3 primary ones are white */
+	for (j = 0; j < 4; j++) {
+		CHECK(fabsf(img[(j * 6 + 2) * 5] - 4.5f / 21.5f) < 1e-6f);
+		CHECK(img[(j * 6 + 1) * 5] == 0.0f && img[(j * 6 + 3) * 5] == 1.0f);
+	}
+
+	/* the escalation threshold is a strict bound: differences equal to
+	 * it (black against white: 1 + 1 + 1 = 3.0 = 6 x 0.5) escalate nothing */
+	cfg.escalate_scale = 6.0;
+	memset(&st, 0, sizeof st);
+	memset(&r, 0, sizeof r);
+	CHECK_STATUS(tu_render(&cfg, 6, 4, NULL, 6, 4, edge_or_spot, &r, img, NULL, &st, NULL), FLIPAA_OK);
+	CHECK(st.pixels_refined == 4 && st.pixels_escalated == 0 && r.esc_rays == 0);
+}
+
 /* ---- non-finite samples -------------------------------------------------- */
 static int nan_at_origin(const flipaa_trace_args *a)
 {
@@ -640,6 +731,7 @@ int main(void)
 	thresholds();
 	nonfinite();
 	hot_pixel_frame();
+	quadrants();
 	bad_input();
 	faults();
 	counting();

@@ -138,8 +138,33 @@ static void unique_counts(void)
 	}
 }
 
+/* Per-quadrant escalation traces the escalation samples of a quadrant as
+ * one packet: RGSS-4 must put one and N-rooks-16 four samples strictly
+ * inside each quadrant, for every parity. */
+static void quadrant_shares(void)
+{
+	int par, s;
+	for (par = 0; par < 4; par++) {
+		double u[16], v[16];
+		int n4[4] = { 0, 0, 0, 0 }, n16[4] = { 0, 0, 0, 0 };
+		CHECK(flipaa_refine_points(FLIPAA_REFINE_RGSS4, par & 1, par >> 1, u, v) == 4);
+		for (s = 0; s < 4; s++) {
+			CHECK(u[s] != 0.5 && v[s] != 0.5);
+			n4[(u[s] > 0.5) + 2 * (v[s] > 0.5)]++;
+		}
+		CHECK(flipaa_refine_points(FLIPAA_REFINE_NROOKS16, par & 1, par >> 1, u, v) == 16);
+		for (s = 0; s < 16; s++) {
+			CHECK(u[s] != 0.5 && v[s] != 0.5);
+			n16[(u[s] > 0.5) + 2 * (v[s] > 0.5)]++;
+		}
+		for (s = 0; s < 4; s++)
+			CHECK(n4[s] == 1 && n16[s] == 4);
+	}
+}
+
 int main(void)
 {
+	quadrant_shares();
 	golden_positions();
 	unique_counts();
 	TU_DONE();
