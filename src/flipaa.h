@@ -26,8 +26,12 @@
  *      [floor, cap] (cap wins if floor > cap); a fixed user value; or the
  *      previous frame's mean, clamped the same way.
  *   4. Refinement.  Pixels whose largest gradient exceeds the threshold get
- *      RGSS-4 or N-rooks-16 extra samples, optionally escalated once more.
- *   5. Reconstruction.  Equal weights over every sample of the pixel.
+ *      RGSS-4 or N-rooks-16 extra samples, optionally escalated once more:
+ *      the whole pixel, or (FLIPAA_FLAG_QUADRANTS) only the quadrants its
+ *      differing samples point at.
+ *   5. Reconstruction.  A box filter: equal weights over every sample of
+ *      the pixel (primary samples may weigh less), or with per-quadrant
+ *      escalation equal weights per quadrant.
  *
  * Rays are handed to the caller four at a time, as structure-of-arrays
  * packets with an `int valid[4]` mask (-1 active, 0 inactive), the

@@ -145,13 +145,14 @@ struct Row {
 	Metrics m;
 	uint64_t rounded = 0;
 	bool kernel = false;
+	int kprim = 0;      // primary samples per pixel of a kernel row
 };
 
 void print_header()
 {
-	std::printf("%-18s %-12s %8s %8s %8s %9s %8s %7s %7s %7s %8s %9s\n", "source", "method",
+	std::printf("%-18s %-12s %8s %8s %8s %9s %8s %7s %7s %7s %8s %8s %9s\n", "source", "method",
 	            "rays/px", "refined", "escal.", "threshold", "RMSE", "PSNR", "max", ">2/255",
-	            ">8/255", "linPSNR");
+	            ">8/255", "missed8", "linPSNR");
 }
 
 void print_row(const Row &r, bool kv, bool field)
@@ -161,10 +162,10 @@ void print_row(const Row &r, bool kv, bool field)
 	double ref = double(r.res.refined) / px, esc = double(r.res.escalated) / px;
 	if (kv) {
 		std::printf("source=%s method=%s rays=%.4f refined=%.4f escalated=%.4f threshold=%.6g "
-		            "rmse=%.6f psnr=%.3f max=%.5f share2=%.5f share8=%.5f lin_rmse=%.6f "
-		            "lin_psnr=%.3f rounded=%llu seconds=%.3f\n",
+		            "rmse=%.6f psnr=%.3f max=%.5f share2=%.5f share8=%.5f missed8=%.5f "
+		            "lin_rmse=%.6f lin_psnr=%.3f rounded=%llu seconds=%.3f\n",
 		            r.source.c_str(), r.method.c_str(), rays, ref, esc, r.res.threshold,
-		            r.m.rmse, r.m.psnr, r.m.maxerr, r.m.share2, r.m.share8, r.m.lin_rmse,
+		            r.m.rmse, r.m.psnr, r.m.maxerr, r.m.share2, r.m.share8, r.m.missed8, r.m.lin_rmse,
 		            r.m.lin_psnr, (unsigned long long)r.rounded, r.res.seconds);
 	} else {
 		char thr[32];
@@ -180,9 +181,15 @@ void print_row(const Row &r, bool kv, bool field)
 			std::snprintf(refs, sizeof refs, "%8s", "-");
 			std::snprintf(escs, sizeof escs, "%8s", "-");
 		}
-		std::printf("%-18s %-12s %8.3f %s %s %s %8.5f %7.2f %7.4f %6.2f%% %7.2f%% %9.2f",
+		char missed[16];
+		if (r.m.missed8 >= 0)
+			std::snprintf(missed, sizeof missed, "%7.2f%%", 100 * r.m.missed8);
+		else
+			std::snprintf(missed, sizeof missed, "%8s", "-");
+		std::printf("%-18s %-12s %8.3f %s %s %s %8.5f %7.2f %7.4f %6.2f%% %7.2f%% %s %9.2f",
 		            r.source.c_str(), r.method.c_str(), rays, refs, escs, thr, r.m.rmse,
-		            r.m.psnr, r.m.maxerr, 100 * r.m.share2, 100 * r.m.share8, r.m.lin_psnr);
+		            r.m.psnr, r.m.maxerr, 100 * r.m.share2, 100 * r.m.share8, missed,
+		            r.m.lin_psnr);
 		if (field)
 			std::printf("  rounded=%llu", (unsigned long long)r.rounded);
 		std::printf("\n");
@@ -408,6 +415,7 @@ int main(int argc, char **argv)
 			}
 			row.res = render_kernel(*src, ko);
 			row.kernel = true;
+			row.kprim = ko.cfg.primary == FLIPAA_PRIMARY_FLIPTRI ? 3 : 4;
 			if (row.res.error.empty() && check_tiling) {
 				KernelOptions k2 = ko;
 				k2.threads = 2;
@@ -434,7 +442,7 @@ int main(int argc, char **argv)
 		}
 		if (fsrc)
 			row.rounded = fsrc->rounded();
-		row.m = score(row.res.image, ref);
+		row.m = score(row.res.image, ref, row.kernel ? &row.res.counts : nullptr, row.kprim);
 		print_row(row, format == "kv", fsrc != nullptr);
 
 		std::string err;

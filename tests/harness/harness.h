@@ -129,10 +129,15 @@ RenderResult render_kernel(const Source &src, const KernelOptions &opt);
 struct Metrics {
 	double rmse = 0, psnr = 0, maxerr = 0;
 	double share2 = 0, share8 = 0;           // fraction of pixels
+	double missed8 = -1;                     // fraction of pixels off by > 8/255
+	                                         // that were not refined; -1: no counts
 	double lin_rmse = 0, lin_psnr = 0, lin_maxerr = 0;
 };
 constexpr double kDisplayGamma = 2.2;
-Metrics score(const Image &img, const Image &ref);
+// counts (may be null): samples per pixel; a pixel with at most
+// `unrefined_max` samples counts as not refined (for missed8).
+Metrics score(const Image &img, const Image &ref, const std::vector<uint8_t> *counts = nullptr,
+              int unrefined_max = 0);
 
 bool write_image(const Image &img, const std::string &path, std::string &err);
 bool write_counts(const std::vector<uint8_t> &counts, int w, int h,

@@ -43,7 +43,8 @@ OIIO::ImageBuf encode(const Image &img, bool display)
 
 } // namespace
 
-Metrics score(const Image &img, const Image &ref)
+Metrics score(const Image &img, const Image &ref, const std::vector<uint8_t> *counts,
+              int unrefined_max)
 {
 	Metrics m;
 	OIIO::ImageBuf a = encode(img, true), b = encode(ref, true);
@@ -58,6 +59,20 @@ Metrics score(const Image &img, const Image &ref)
 	m.maxerr = c2.maxerror;
 	m.share2 = double(c2.nfail) / npix;
 	m.share8 = double(c8.nfail) / npix;
+	if (counts && counts->size() == size_t(img.width) * size_t(img.height)) {
+		// the pixels off by > 8/255 in some channel that kept their primary
+		// samples only: what detection missed
+		OIIO::ImageBuf d = OIIO::ImageBufAlgo::absdiff(a, b);
+		OIIO::ImageBuf dmax = OIIO::ImageBufAlgo::maxchan(d);
+		std::vector<float> e(size_t(img.width) * size_t(img.height));
+		dmax.get_pixels(OIIO::ROI(0, img.width, 0, img.height, 0, 1, 0, 1), OIIO::TypeDesc::FLOAT,
+		                e.data());
+		size_t missed = 0;
+		for (size_t k = 0; k < e.size(); ++k)
+			if (e[k] > t8 && (*counts)[k] <= unrefined_max)
+				missed++;
+		m.missed8 = double(missed) / npix;
+	}
 	OIIO::ImageBuf la = encode(img, false), lb = encode(ref, false);
 	OIIO::ImageBufAlgo::CompareResults cl = OIIO::ImageBufAlgo::compare(la, lb, 1.0f, 1.0f);
 	m.lin_rmse = cl.rms_error;

@@ -6,7 +6,9 @@
 # - a constant dense field: every method exact, and the rounding counter
 #   counts exactly the off-lattice samples (grid10 on an 8x field: the 8
 #   grid points at 1/6 and 5/6 per pixel; noaa: none);
-# - a zone plate: uniform supersampling must beat no-AA by a wide margin.
+# - a zone plate: uniform supersampling must beat no-AA by a wide margin;
+#   the missed share equals the bad share without refinement, and is
+#   smaller with it.
 #
 # Copyright (C) 2026 the flipaa authors.
 # SPDX-License-Identifier: AGPL-3.0-or-later
@@ -38,6 +40,20 @@ harness --scene zoneplate --size 40x30 --cache "$HARNESS_CACHE" --method noaa --
 p0=$(kv_get zoneplate noaa psnr)
 p1=$(kv_get zoneplate grid10 psnr)
 expect "zoneplate grid10 beats noaa by >= 10 dB" "v + 0 >= $p0 + 10" "$p1"
+
+# missed8 (bad pixels that kept their primary samples only): without
+# refinement every pixel off by > 8/255 is missed; with it, fewer are
+harness --scene zoneplate --size 40x30 --cache "$HARNESS_CACHE" --method paper-tri --refine none
+s8=$(kv_get zoneplate 'paper-tri*' share8)
+expect "zoneplate unrefined: missed8 = share8 ($s8) > 0" "v + 0 == $s8 && v + 0 > 0" \
+	"$(kv_get zoneplate 'paper-tri*' missed8)"
+harness --scene zoneplate --size 40x30 --cache "$HARNESS_CACHE" --method paper-tri
+s8=$(kv_get zoneplate paper-tri share8)
+expect "zoneplate paper-tri: missed8 < share8 ($s8)" "v + 0 < $s8" \
+	"$(kv_get zoneplate paper-tri missed8)"
+harness --scene zoneplate --size 40x30 --cache "$HARNESS_CACHE" --method grid10
+expect "zoneplate grid10: no missed8 without sample counts" 'v + 0 == -1' \
+	"$(kv_get zoneplate grid10 missed8)"
 
 if command -v oiiotool >/dev/null 2>&1; then
 	oiiotool --pattern constant:color=0.25,0.5,0.75 320x240 3 -d half \
