@@ -114,9 +114,10 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 		cfg->flags = FLIPAA_FLAG_BLOCK2X2;
 		if (preset == FLIPAA_PRESET_FAST) {
 			/* fast: only the quadrants that two nearby samples differing
-			 * by over 3 x the threshold run through (at 320x240: +1.1 dB
-			 * median on the example scenes at the rays/px of whole-pixel
-			 * escalation at 4 x the seven samples' range) */
+			 * by over 3 x the threshold run through.  Against whole-pixel
+			 * escalation at 4 x the seven samples' range: +1.1 dB median
+			 * on the example scenes at 320x240 at the same rays/px, won on
+			 * two reflection scenes; about even per ray elsewhere (README) */
 			cfg->flags |= FLIPAA_FLAG_QUADRANTS;
 			cfg->escalate_scale = 3.0;
 		} else {
