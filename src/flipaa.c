@@ -638,11 +638,21 @@ static uint32_t neighbour_gradient(const flipaa_frame *fr, const fa_store *st, i
 /* Tile rendering                                                            */
 /* ------------------------------------------------------------------------- */
 
-typedef struct fa_refined {
-	float sum[5];       /* ((l0+l1)+(l2+l3)) per packet, packets in order */
-	int count;          /* good samples */
-	int level;          /* 0 none, 1 refined, 2 escalated */
-} fa_refined;
+/* Put refinement point s (u[s], v[s]) of pixel (i, j) at this level into
+ * lane l of p, jittered by the sample's own hash (so the position does not
+ * depend on which other samples share the packet). */
+static void set_refine_lane(const flipaa_frame *fr, fa_packet *p, int l, int i, int j,
+                            int level, int s, const double *u, const double *v, double stratum)
+{
+	double du = 0.0, dv = 0.0;
+	if (fr->cfg.jitter > 0.0) {
+		du = fr->cfg.jitter * stratum * (fa_jitter_hash(i, j, level, s, 0) - 0.5);
+		dv = fr->cfg.jitter * stratum * (fa_jitter_hash(i, j, level, s, 1) - 0.5);
+	}
+	p->valid[l] = -1;
+	p->x[l] = i - 0.5 + u[s] + du;
+	p->y[l] = j - 0.5 + v[s] + dv;
+}
 
 /* Trace one refinement level of pixel (i, j); adds the packet sums to *acc
  * and the good samples' encoded values to the escalation range. */
@@ -656,17 +666,8 @@ static flipaa_status refine_pixel(const flipaa_frame *fr, const fa_tracer *tr, i
 	for (base = 0; base < n; base += 4) {
 		fa_packet p;
 		float ps[5];
-		for (l = 0; l < 4; l++) {
-			int s = base + l;
-			double du = 0.0, dv = 0.0;
-			if (fr->cfg.jitter > 0.0) {
-				du = fr->cfg.jitter * stratum * (fa_jitter_hash(i, j, level, s, 0) - 0.5);
-				dv = fr->cfg.jitter * stratum * (fa_jitter_hash(i, j, level, s, 1) - 0.5);
-			}
-			p.valid[l] = -1;
-			p.x[l] = i - 0.5 + u[s] + du;
-			p.y[l] = j - 0.5 + v[s] + dv;
-		}
+		for (l = 0; l < 4; l++)
+			set_refine_lane(fr, &p, l, i, j, level, base + l, u, v, stratum);
 		if (trace_packet(tr, &p, kind))
 			return FLIPAA_ERROR_ABORTED;
 		{
@@ -762,20 +763,12 @@ static flipaa_status refine_by_quadrant(const flipaa_frame *fr, const fa_tracer 
 		for (base = 0; base < npick; base += 4) {
 			fa_packet p;
 			for (l = 0; l < 4; l++) {
-				double du = 0.0, dv = 0.0;
-				if (base + l >= npick) {
+				if (base + l < npick) {
+					set_refine_lane(fr, &p, l, i, j, level, pick[base + l], u, v, stratum);
+				} else {
 					p.valid[l] = 0;
 					p.x[l] = p.y[l] = 0.0;
-					continue;
 				}
-				s = pick[base + l];
-				if (cfg->jitter > 0.0) {
-					du = cfg->jitter * stratum * (fa_jitter_hash(i, j, level, s, 0) - 0.5);
-					dv = cfg->jitter * stratum * (fa_jitter_hash(i, j, level, s, 1) - 0.5);
-				}
-				p.valid[l] = -1;
-				p.x[l] = i - 0.5 + u[s] + du;
-				p.y[l] = j - 0.5 + v[s] + dv;
 			}
 			if (trace_packet(tr, &p, level == 1 ? FLIPAA_RAYS_REFINE : FLIPAA_RAYS_ESCALATE))
 				return FLIPAA_ERROR_ABORTED;
@@ -1008,7 +1001,7 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 			fa_ref refs[4];
 			int good = 0, have = 0, accn = 0;
 			uint16_t lo[4] = { 0, 0, 0, 0 }, hi[4] = { 0, 0, 0, 0 };
-			float acc1[5] = { 0, 0, 0, 0, 0 }, acc2[5] = { 0, 0, 0, 0, 0 };
+			float acc1[5] = { 0, 0, 0, 0, 0 }, acc2[5] = { 0, 0, 0, 0, 0 }, rcount = 0.0f;
 			uint8_t ex = sc.exceed[(size_t)(j - dec.y0) * dw + (x - dec.x0)];
 			k = fa_pixel_refs(cfg->primary, x, j, refs);
 			const fa_sample *prim[4] = { NULL, NULL, NULL, NULL };
@@ -1026,46 +1019,36 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 					have = 1;
 				}
 			}
-			if (ex && cfg->refine != FLIPAA_REFINE_NONE && (cfg->flags & FLIPAA_FLAG_QUADRANTS)) {
-				float rcount;
-				int escalated;
-				status = refine_by_quadrant(frame, &tr, x, j, prim, k, acc1, &rcount, &accn, &escalated);
-				if (status != FLIPAA_OK)
-					goto done;
-				local.pixels_refined++;
-				if (escalated)
-					local.pixels_escalated++;
-				for (ch = 0; ch < 5; ch++)
-					sc.rsum[ch * tw + p] = acc1[ch];
-				if (accn > 0) {
-					sc.pw[p] = (float)cfg->primary_weight;
-					sc.count[p] = (float)good * sc.pw[p] + rcount;
-				} else {
-					sc.pw[p] = 1.0f;
-					sc.count[p] = (float)good;
-				}
-				if (counts)
-					sc.counts[(size_t)(j - tile->y0) * tw + p] = (uint8_t)(good + accn);
-				continue;
-			}
+			/* rcount: the weight of the refinement samples (their count,
+			 * or with quadrants the stratified count) */
 			if (ex && cfg->refine != FLIPAA_REFINE_NONE) {
-				status = refine_pixel(frame, &tr, x, j, cfg->refine, 1, acc1, &accn, &have, lo, hi);
-				if (status != FLIPAA_OK)
-					goto done;
 				local.pixels_refined++;
-				if (cfg->escalate != FLIPAA_REFINE_NONE && have &&
-				    (uint64_t)range_metric(cfg->metric, lo, hi) > frame->te) {
-					status = refine_pixel(frame, &tr, x, j, cfg->escalate, 2, acc2, &accn, &have, lo, hi);
+				if (cfg->flags & FLIPAA_FLAG_QUADRANTS) {
+					int escalated;
+					status = refine_by_quadrant(frame, &tr, x, j, prim, k, acc1, &rcount, &accn, &escalated);
 					if (status != FLIPAA_OK)
 						goto done;
-					local.pixels_escalated++;
+					if (escalated)
+						local.pixels_escalated++;
+				} else {
+					status = refine_pixel(frame, &tr, x, j, cfg->refine, 1, acc1, &accn, &have, lo, hi);
+					if (status != FLIPAA_OK)
+						goto done;
+					if (cfg->escalate != FLIPAA_REFINE_NONE && have &&
+					    (uint64_t)range_metric(cfg->metric, lo, hi) > frame->te) {
+						status = refine_pixel(frame, &tr, x, j, cfg->escalate, 2, acc2, &accn, &have, lo, hi);
+						if (status != FLIPAA_OK)
+							goto done;
+						local.pixels_escalated++;
+					}
+					rcount = (float)accn;
 				}
 			}
 			for (ch = 0; ch < 5; ch++)
 				sc.rsum[ch * tw + p] = acc1[ch] + acc2[ch];
 			if (accn > 0) {
 				sc.pw[p] = (float)cfg->primary_weight;
-				sc.count[p] = (float)good * sc.pw[p] + (float)accn;
+				sc.count[p] = (float)good * sc.pw[p] + rcount;
 			} else {
 				sc.pw[p] = 1.0f;
 				sc.count[p] = (float)good;
