@@ -157,7 +157,33 @@ typedef struct fa_qlayout {
 /* patterns.c: the layout of pixel parity (i & 1, j & 1). */
 void fa_quadrant_layout(const flipaa_config *cfg, int i_odd, int j_odd, fa_qlayout *out);
 
+/* ---- small helpers shared by the files ---------------------------------- */
+static inline int fa_imin(int a, int b) { return a < b ? a : b; }
+static inline int fa_imax(int a, int b) { return a > b ? a : b; }
+/* lo <= v <= hi; false for NaN */
+static inline int fa_in_range(double v, double lo, double hi) { return v >= lo && v <= hi; }
+static inline int fa_rect_valid(const flipaa_rect *r) { return r->x0 < r->x1 && r->y0 < r->y1; }
+static inline int fa_rect_inside(const flipaa_rect *r, const flipaa_rect *outer)
+{
+	return r->x0 >= outer->x0 && r->y0 >= outer->y0 && r->x1 <= outer->x1 && r->y1 <= outer->y1;
+}
+/* *out = a * b; 0 (and *out untouched) if that overflows size_t */
+static inline int fa_mul_size(size_t a, size_t b, size_t *out)
+{
+	if (a != 0 && b > SIZE_MAX / a)
+		return 0;
+	*out = a * b;
+	return 1;
+}
+/* Pair-wise gradients per pixel: 3 pairs of FLIPTRI's samples, 6 of FLIPQUAD's. */
+static inline int fa_primary_pairs(flipaa_primary primary)
+{
+	return primary == FLIPAA_PRIMARY_FLIPTRI ? 3 : 6;
+}
+
 /* ---- the frame --------------------------------------------------------- */
+typedef struct fa_refiner fa_refiner;
+
 struct flipaa_frame {
 	flipaa_config cfg;
 	int width, height;
@@ -170,17 +196,131 @@ struct flipaa_frame {
 	int presample_done;
 	int threshold_known;
 	double threshold;         /* metric units */
-	uint64_t ti;              /* refine when gradient > ti */
-	uint64_t te;              /* escalate when range > te */
-	double prev_mean;
-	int have_prev;
+	uint64_t refine_above;    /* integer units: refine when a gradient exceeds it */
+	uint64_t escalate_above;  /* integer units: escalate when a range or pair exceeds it */
+	const fa_refiner *refiner;/* chosen once from cfg; NULL when cfg.refine is NONE */
 	fa_qlayout quad[4];       /* FLIPAA_FLAG_QUADRANTS: by parity i&1 | (j&1)<<1 */
 
 	atomic_uint_fast64_t grad_sum;   /* exact: integer gradient units */
 	atomic_uint_fast64_t grad_count;
 };
 
+/* frame.c: the frame's allocator (cfg->allocator or malloc) */
 void *fa_alloc(const flipaa_config *cfg, size_t size);
 void fa_free(const flipaa_config *cfg, void *p);
+
+/* ---- trace.c: packets to the caller and the samples they bring back ------ */
+typedef struct fa_tracer {
+	flipaa_trace_fn fn;
+	void *user;
+	flipaa_stats *stats;      /* the call's counters */
+} fa_tracer;
+
+typedef struct fa_packet {
+	_Alignas(16) int valid[4];
+	double x[4], y[4];
+	float r[4], g[4], b[4], f[4], t[4];
+} fa_packet;
+
+void fa_tracer_init(fa_tracer *tr, flipaa_trace_fn fn, void *user, flipaa_stats *stats);
+/* Hand p to the callback (nothing when no lane is active) and count its
+ * rays by kind; returns the callback's answer (nonzero = abort). */
+int fa_trace_packet(const fa_tracer *tr, fa_packet *p, unsigned kind);
+/* Colour, encoded colour and non-finite flag of lane l of a traced packet. */
+void fa_fill_sample(const flipaa_frame *fr, fa_sample *s, const fa_packet *p, int l);
+/* Trace the samples of st: in frame mode those owned by pixels of `own`,
+ * in one-pass mode all of them (own == NULL). */
+flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_rect *own,
+                             const fa_tracer *tr);
+
+/* ---- scratch.c: one allocation laid out for every per-call buffer ------- */
+/* Gradients of one row of pixels (detect.c). */
+typedef struct fa_rowbuf {
+	int n;
+	uint16_t *e;      /* [4 slots][4 ch][n] encoded primary samples */
+	uint8_t *bad;     /* [n] some primary sample is non-finite */
+	uint32_t *gmax;   /* [n] largest pair-wise gradient */
+	uint32_t *gsum;   /* [n] sum of the pair-wise gradients */
+} fa_rowbuf;
+
+/* How much of each buffer a call needs; zero leaves a buffer out. */
+typedef struct fa_scratch_size {
+	size_t row;           /* pixels of the widest row of gradients */
+	size_t decide;        /* pixels of the decision rectangle */
+	size_t resolve;       /* pixels of one resolved row (with their colours) */
+	size_t tile;          /* pixels of the staged output */
+	size_t samples;       /* one-pass store samples */
+} fa_scratch_size;
+
+typedef struct fa_scratch {
+	unsigned char *mem;   /* the one allocation; fa_scratch_free frees it */
+	fa_rowbuf rb;         /* [row] */
+	uint8_t *decision;    /* [decide] FA_DECIDE_* bits */
+	float *prim_colour;   /* [4 slots][5 ch][resolve] primary colours */
+	float *refined_sum;   /* [5 ch][resolve] refinement samples' weighted sums */
+	float *count;         /* [resolve] total weight of the pixel's samples */
+	float *prim_weight;   /* [resolve] weight of each primary sample */
+	fa_sample *samples;   /* [samples] */
+	float *out;           /* [tile][5] staged output: written out only when the
+	                         whole tile succeeded, so an aborted call writes nothing */
+	uint8_t *counts;      /* [tile] staged sample counts */
+} fa_scratch;
+
+flipaa_status fa_scratch_alloc(const flipaa_config *cfg, const fa_scratch_size *size, fa_scratch *sc);
+void fa_scratch_free(const flipaa_config *cfg, fa_scratch *sc);
+
+/* ---- detect.c: gradients and decisions ---------------------------------- */
+/* Decision bits of a pixel. */
+#define FA_DECIDE_SELF  0x1u  /* its own gradient exceeds the threshold (or a sample is bad) */
+#define FA_DECIDE_BLOCK 0x2u  /* FLIPAA_FLAG_BLOCK2X2: some pixel of its aligned 2x2 block has SELF */
+
+/* Gradients of the pixels (x0 .. x0 + rb->n - 1, j) from store st. */
+void fa_row_gradients(const flipaa_frame *fr, const fa_store *st, int x0, int j, fa_rowbuf *rb);
+/* FLIPAA_FLAG_NEIGHBOUR's gradient of pixel (i, j). */
+uint32_t fa_neighbour_gradient(const flipaa_frame *fr, const fa_store *st, int i, int j);
+/* The decisions of the pixels of rect `decide` into sc->decision (row-major,
+ * rect width per row), from the samples of st.  If mean_of is not NULL, the
+ * gradient sums of its pixels are added to *gsum and their pair count to
+ * *gcount (one-pass modes measure the frame mean on the way). */
+void fa_decide(const flipaa_frame *fr, const fa_store *st, const flipaa_rect *decide,
+               const flipaa_rect *mean_of, fa_scratch *sc, uint64_t *gsum, uint64_t *gcount);
+
+/* ---- refine.c: refinement strategies ------------------------------------ */
+/* A pixel to refine, as the tile gathered it. */
+typedef struct fa_pixel {
+	int i, j;
+	int k;                          /* primary samples (3 or 4) */
+	const fa_sample *prim[4];       /* slots 0..k-1 */
+	int have_range;                 /* some primary sample is finite */
+	uint16_t lo[4], hi[4];          /* per-channel range of the finite
+	                                   primary samples' encoded values */
+} fa_pixel;
+
+/* What a strategy adds to a refined pixel.  The tile resolves it to
+ *   (prim_weight x sum of good primaries + sum) / (good x prim_weight + weight)
+ * with prim_weight = cfg.primary_weight when samples > 0, else 1. */
+typedef struct fa_refined {
+	float sum[5];     /* weighted sum of the refinement samples (r, g, b, f, t) */
+	float weight;     /* their total weight */
+	int samples;      /* finite refinement samples (the sample-count map) */
+	int escalated;    /* nonzero if a second level was traced */
+} fa_refined;
+
+/* A refinement strategy: trace the extra samples of one refined pixel
+ * through tr and fill *out; FLIPAA_ERROR_ABORTED when the callback aborts.
+ * Strategies must be deterministic functions of the pixel, the frame and
+ * the traced colours (never of the tile or thread), so images stay
+ * independent of the tiling. */
+typedef flipaa_status (*fa_refine_fn)(const flipaa_frame *fr, const fa_tracer *tr,
+                                      const fa_pixel *px, fa_refined *out);
+
+struct fa_refiner {
+	const char *name;
+	fa_refine_fn refine;
+};
+
+/* The strategy a configuration asks for, chosen once by flipaa_frame_create;
+ * NULL when cfg->refine is NONE (nothing is refined). */
+const fa_refiner *fa_select_refiner(const flipaa_config *cfg);
 
 #endif /* FLIPAA_IMPL_H */

@@ -1,13 +1,18 @@
 /*
- * kernels_scalar.c - the scalar reference of every per-ISA kernel.
+ * kernels_scalar.c - the scalar reference of the two stages that have SSE
+ * twins: the pair-wise gradients of a row of pixels (detection) and the
+ * resolve of a row (the box filter's division).
  *
  * Copyright (C) 2026 the flipaa authors.
  * SPDX-License-Identifier: AGPL-3.0-or-later
  *
- * This file is the specification: the SSE twins must give the same bits,
- * which they can because gradients are exact integer arithmetic and the
- * resolve adds floats in exactly the order written here (the library is
- * built with -ffp-contract=off, so no FMA contraction changes it).
+ * The SSE twins must give the same bits as these loops, which they can
+ * because gradients are exact integer arithmetic (fa_metric_diff in
+ * flipaa_impl.h defines one gradient) and the resolve adds floats in
+ * exactly the order written here (the library is built with
+ * -ffp-contract=off, so no FMA contraction changes it).  Every other stage
+ * (tracing, decisions, refinement, weights) has one implementation only,
+ * in detect.c, refine.c and tile.c, which is its own specification.
  */
 #include "flipaa_impl.h"
 

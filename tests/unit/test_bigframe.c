@@ -3,7 +3,7 @@
  * 8192x8192, 67 M pixels, 201 M gradient pairs) is exact.
  *
  * The kernel adds every pixel's encoded pair gradients as integers into a
- * uint64_t and divides once at the end (src/flipaa.c,
+ * uint64_t and divides once at the end (src/frame.c,
  * flipaa_frame_finish_presample).  Bound: a pair gradient is below 2^18
  * encoded units and a frame has at most 3 * FLIPAA_MAX_DIM^2 = 3 * 2^32
  * FLIPTRI pairs, so the sum stays below 2^52: no overflow, and its

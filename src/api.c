@@ -1,0 +1,179 @@
+/*
+ * api.c - status strings, presets and the validation of a configuration.
+ *
+ * Copyright (C) 2026 the flipaa authors.
+ * SPDX-License-Identifier: AGPL-3.0-or-later
+ */
+#include "flipaa_impl.h"
+
+#include <string.h>
+
+/* ------------------------------------------------------------------------- */
+/* Status strings                                                            */
+/* ------------------------------------------------------------------------- */
+const char *flipaa_status_string(flipaa_status status)
+{
+	switch (status) {
+	case FLIPAA_OK:              return "no error";
+	case FLIPAA_ERROR_NULL:      return "a required pointer argument is NULL";
+	case FLIPAA_ERROR_SIZE:      return "image width and height must be 1..65536";
+	case FLIPAA_ERROR_RECT:      return "rectangle is empty or not inside the image/window";
+	case FLIPAA_ERROR_PRESET:    return "unknown preset (valid: paper-tri, paper-quad, fast, high)";
+	case FLIPAA_ERROR_THRESHOLD: return "threshold settings out of range (threshold, floor, cap 0..4; scales >0..1000; no NaN)";
+	case FLIPAA_ERROR_GAMMA:     return "gamma must be 0.1..10";
+	case FLIPAA_ERROR_JITTER:    return "jitter must be 0..1";
+	case FLIPAA_ERROR_OPTION:    return "unknown pattern, refinement, metric, mode, flag or allocator combination";
+	case FLIPAA_ERROR_NOMEM:     return "out of memory";
+	case FLIPAA_ERROR_STATE:     return "call out of order for the frame's threshold mode";
+	case FLIPAA_ERROR_ABORTED:   return "aborted by the trace callback";
+	case FLIPAA_ERROR_STRIDE:    return "output stride smaller than the tile";
+	case FLIPAA_ERROR_ISA:       return "requested instruction set is not available";
+	}
+	return "unknown status";
+}
+
+/* ------------------------------------------------------------------------- */
+/* Presets and configuration                                                 */
+/* ------------------------------------------------------------------------- */
+static const char *const preset_names[FLIPAA_PRESET_COUNT] = {
+	"paper-tri", "paper-quad", "fast", "high"
+};
+
+const char *flipaa_preset_name(flipaa_preset preset)
+{
+	if ((unsigned)preset >= FLIPAA_PRESET_COUNT)
+		return NULL;
+	return preset_names[preset];
+}
+
+flipaa_status flipaa_preset_from_name(const char *name, flipaa_preset *preset)
+{
+	int p;
+	if (!name || !preset)
+		return FLIPAA_ERROR_NULL;
+	for (p = 0; p < FLIPAA_PRESET_COUNT; p++) {
+		if (strcmp(name, preset_names[p]) == 0) {
+			*preset = (flipaa_preset)p;
+			return FLIPAA_OK;
+		}
+	}
+	return FLIPAA_ERROR_PRESET;
+}
+
+flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
+{
+	if (!cfg)
+		return FLIPAA_ERROR_NULL;
+	if ((unsigned)preset >= FLIPAA_PRESET_COUNT)
+		return FLIPAA_ERROR_PRESET;
+	memset(cfg, 0, sizeof *cfg);
+	/* common: the paper's frame-mean threshold on POV-Ray's own distance
+	 * (sum of channels) with POV-Ray's default Antialias_Gamma */
+	cfg->threshold_mode = FLIPAA_THRESHOLD_FRAME;
+	cfg->threshold_scale = 1.0;
+	cfg->threshold_floor = 0.0;
+	cfg->threshold_cap = 4.0;
+	cfg->threshold_fixed = 0.3;
+	cfg->escalate_scale = 1.0;
+	cfg->primary_weight = 1.0;
+	cfg->metric = FLIPAA_METRIC_SUM;
+	cfg->use_transmit = 0;
+	cfg->gamma = 2.5;
+	cfg->jitter = 0.0;
+	cfg->flags = 0;
+	cfg->isa = FLIPAA_ISA_AUTO;
+	switch (preset) {
+	case FLIPAA_PRESET_PAPER_TRI:
+		cfg->primary = FLIPAA_PRIMARY_FLIPTRI;
+		cfg->refine = FLIPAA_REFINE_RGSS4;
+		cfg->escalate = FLIPAA_REFINE_NONE;
+		break;
+	case FLIPAA_PRESET_PAPER_QUAD:
+		cfg->primary = FLIPAA_PRIMARY_FLIPQUAD;
+		cfg->refine = FLIPAA_REFINE_NROOKS16;
+		cfg->escalate = FLIPAA_REFINE_NONE;
+		break;
+	case FLIPAA_PRESET_FAST:
+	case FLIPAA_PRESET_HIGH:
+		/* Tuned on dense-field playback of nine Debian example scenes and
+		 * confirmed in POV-Ray on the corpus (README, "How the presets were
+		 * chosen"): decisions per aligned 2x2 block catch what one pixel's
+		 * three samples miss; twice the frame mean with a visible floor
+		 * (6/255 summed over r, g, b) keeps flat and noisy frames from
+		 * refining; border-sitting primary samples count half in refined
+		 * pixels; 16 N-rooks samples more where a refined pixel's samples
+		 * still differ (the strongest edges, where the error is). */
+		cfg->primary = FLIPAA_PRIMARY_FLIPTRI;
+		cfg->refine = FLIPAA_REFINE_RGSS4;
+		cfg->escalate = FLIPAA_REFINE_NROOKS16;
+		cfg->threshold_scale = 2.0;
+		cfg->threshold_floor = 6.0 / 255.0;
+		cfg->primary_weight = 0.5;
+		cfg->flags = FLIPAA_FLAG_BLOCK2X2;
+		if (preset == FLIPAA_PRESET_FAST) {
+			/* fast: only the quadrants that two nearby samples differing
+			 * by over 3 x the threshold run through.  Against whole-pixel
+			 * escalation at 4 x the seven samples' range: +1.1 dB median
+			 * on the example scenes at 320x240 at the same rays/px, won on
+			 * two reflection scenes; about even per ray elsewhere (README) */
+			cfg->flags |= FLIPAA_FLAG_QUADRANTS;
+			cfg->escalate_scale = 3.0;
+		} else {
+			/* high: whole pixels, already at twice the threshold over the
+			 * seven samples' range (quadrants measured no better here);
+			 * floor 3/255 */
+			cfg->escalate_scale = 2.0;
+			cfg->threshold_floor = 3.0 / 255.0;
+		}
+		break;
+	}
+	return FLIPAA_OK;
+}
+
+flipaa_status flipaa_config_check(const flipaa_config *cfg)
+{
+	if (!cfg)
+		return FLIPAA_ERROR_NULL;
+	if ((unsigned)cfg->primary > FLIPAA_PRIMARY_FLIPQUAD ||
+	    (unsigned)cfg->refine > FLIPAA_REFINE_NROOKS16 ||
+	    (unsigned)cfg->escalate > FLIPAA_REFINE_NROOKS16 ||
+	    (unsigned)cfg->threshold_mode > FLIPAA_THRESHOLD_FIXED ||
+	    (unsigned)cfg->metric > FLIPAA_METRIC_LUMA ||
+	    (unsigned)cfg->isa > FLIPAA_ISA_SSE41 ||
+	    (cfg->flags & ~FLIPAA_FLAGS_ALL) != 0)
+		return FLIPAA_ERROR_OPTION;
+	/* escalation needs a first level and a different pattern */
+	if (cfg->escalate != FLIPAA_REFINE_NONE &&
+	    (cfg->refine == FLIPAA_REFINE_NONE || cfg->escalate == cfg->refine))
+		return FLIPAA_ERROR_OPTION;
+	if ((cfg->allocator.alloc == NULL) != (cfg->allocator.free == NULL))
+		return FLIPAA_ERROR_OPTION;
+	if (!(cfg->threshold_scale > 0.0 && cfg->threshold_scale <= 1000.0) ||
+	    !(cfg->escalate_scale > 0.0 && cfg->escalate_scale <= 1000.0) ||
+	    !fa_in_range(cfg->threshold_floor, 0.0, 4.0) ||
+	    !fa_in_range(cfg->threshold_cap, 0.0, 4.0) ||
+	    !fa_in_range(cfg->threshold_fixed, 0.0, 4.0) ||
+	    !fa_in_range(cfg->refine_budget, 0.0, 1.0) ||
+	    !fa_in_range(cfg->primary_weight, 0.0, 1.0))
+		return FLIPAA_ERROR_THRESHOLD;
+	if (!fa_in_range(cfg->gamma, 0.1, 10.0))
+		return FLIPAA_ERROR_GAMMA;
+	if (!fa_in_range(cfg->jitter, 0.0, 1.0))
+		return FLIPAA_ERROR_JITTER;
+	return FLIPAA_OK;
+}
+
+void flipaa_stats_add(flipaa_stats *sum, const flipaa_stats *add)
+{
+	if (!sum || !add)
+		return;
+	sum->pixels += add->pixels;
+	sum->primary_rays += add->primary_rays;
+	sum->refine_rays += add->refine_rays;
+	sum->escalate_rays += add->escalate_rays;
+	sum->packets += add->packets;
+	sum->active_lanes += add->active_lanes;
+	sum->pixels_refined += add->pixels_refined;
+	sum->pixels_escalated += add->pixels_escalated;
+	sum->nonfinite_samples += add->nonfinite_samples;
+}

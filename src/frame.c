@@ -1,0 +1,294 @@
+/*
+ * frame.c - a frame's life: the allocator, creation and the threshold,
+ * pass 1 of FRAME mode (presample) and its reduction to the threshold.
+ *
+ * Copyright (C) 2026 the flipaa authors.
+ * SPDX-License-Identifier: AGPL-3.0-or-later
+ */
+#include "flipaa_impl.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ------------------------------------------------------------------------- */
+/* Memory                                                                    */
+/* ------------------------------------------------------------------------- */
+void *fa_alloc(const flipaa_config *cfg, size_t size)
+{
+	if (size == 0)
+		size = 1;
+	if (cfg->allocator.alloc)
+		return cfg->allocator.alloc(cfg->allocator.opaque, size);
+	return malloc(size);
+}
+
+void fa_free(const flipaa_config *cfg, void *p)
+{
+	if (!p)
+		return;
+	if (cfg->allocator.free)
+		cfg->allocator.free(cfg->allocator.opaque, p);
+	else
+		free(p);
+}
+
+/* ------------------------------------------------------------------------- */
+/* Frames                                                                    */
+/* ------------------------------------------------------------------------- */
+static double clamp_threshold(const flipaa_frame *f, double t)
+{
+	if (t < f->cfg.threshold_floor)
+		t = f->cfg.threshold_floor;
+	if (t > f->cfg.threshold_cap)
+		t = f->cfg.threshold_cap;
+	return t;
+}
+
+/* Fix the threshold (metric units) and its integer forms.  The integer
+ * threshold is rounded to the nearest unit: a gradient exactly equal to the
+ * threshold is not refined ("exceeds" is strict). */
+static void set_threshold(flipaa_frame *f, double t)
+{
+	double escalate = t * f->cfg.escalate_scale;
+	if (escalate > 4.0)
+		escalate = 4.0;
+	f->threshold = t;
+	f->refine_above = (uint64_t)floor(t * f->unit + 0.5);
+	f->escalate_above = (uint64_t)floor(escalate * f->unit + 0.5);
+	f->threshold_known = 1;
+}
+
+flipaa_status flipaa_frame_create(const flipaa_config *cfg, int width, int height,
+                                  const flipaa_rect *window, flipaa_frame **out)
+{
+	flipaa_status st;
+	flipaa_frame *f;
+	flipaa_rect whole;
+	const fa_kernels *k;
+	if (!out)
+		return FLIPAA_ERROR_NULL;
+	*out = NULL;
+	st = flipaa_config_check(cfg);
+	if (st != FLIPAA_OK)
+		return st;
+	if (width < 1 || height < 1 || width > FLIPAA_MAX_DIM || height > FLIPAA_MAX_DIM)
+		return FLIPAA_ERROR_SIZE;
+	whole.x0 = 0; whole.y0 = 0; whole.x1 = width; whole.y1 = height;
+	if (window && (!fa_rect_valid(window) || !fa_rect_inside(window, &whole)))
+		return FLIPAA_ERROR_RECT;
+	k = fa_select_kernels(cfg->isa);
+	if (!k)
+		return FLIPAA_ERROR_ISA;
+
+	f = (flipaa_frame *)fa_alloc(cfg, sizeof *f);
+	if (!f)
+		return FLIPAA_ERROR_NOMEM;
+	memset(f, 0, sizeof *f);
+	f->cfg = *cfg;
+	f->width = width;
+	f->height = height;
+	f->win = window ? *window : whole;
+	f->k = k;
+	f->unit = cfg->metric == FLIPAA_METRIC_LUMA ? (double)FA_ENC_ONE * FA_LUMA_ONE : (double)FA_ENC_ONE;
+	f->inv_gamma = (float)(1.0 / cfg->gamma);
+	atomic_init(&f->grad_sum, 0);
+	atomic_init(&f->grad_count, 0);
+	f->refiner = fa_select_refiner(cfg);
+	if (cfg->flags & FLIPAA_FLAG_QUADRANTS) {
+		int par;
+		for (par = 0; par < 4; par++)
+			fa_quadrant_layout(cfg, par & 1, par >> 1, &f->quad[par]);
+	}
+
+	if (cfg->threshold_mode == FLIPAA_THRESHOLD_FRAME) {
+		size_t bytes;
+		fa_store_ranges(cfg->primary, &f->win, &f->store);
+		if (!fa_mul_size(f->store.count, sizeof(fa_sample), &bytes)) {
+			fa_free(cfg, f);
+			return FLIPAA_ERROR_NOMEM;
+		}
+		f->store.s = (fa_sample *)fa_alloc(cfg, bytes);
+		if (!f->store.s) {
+			fa_free(cfg, f);
+			return FLIPAA_ERROR_NOMEM;
+		}
+		memset(f->store.s, 0, bytes);
+	} else if (cfg->threshold_mode == FLIPAA_THRESHOLD_FIXED) {
+		set_threshold(f, cfg->threshold_fixed);
+	} else {
+		/* PREVIOUS: until a previous mean is given, the first frame uses
+		 * threshold_fixed (clamped like every other mean-based value) */
+		set_threshold(f, clamp_threshold(f, cfg->threshold_fixed));
+	}
+	*out = f;
+	return FLIPAA_OK;
+}
+
+void flipaa_frame_destroy(flipaa_frame *frame)
+{
+	flipaa_config cfg;
+	if (!frame)
+		return;
+	cfg = frame->cfg;
+	fa_free(&cfg, frame->store.s);
+	fa_free(&cfg, frame);
+}
+
+size_t flipaa_frame_bytes(const flipaa_frame *frame)
+{
+	if (!frame)
+		return 0;
+	return sizeof *frame + (frame->store.s ? frame->store.count * sizeof(fa_sample) : 0);
+}
+
+flipaa_isa flipaa_frame_isa(const flipaa_frame *frame)
+{
+	return frame ? frame->k->isa : FLIPAA_ISA_SCALAR;
+}
+
+flipaa_status flipaa_frame_threshold(const flipaa_frame *frame, double *threshold)
+{
+	if (!frame || !threshold)
+		return FLIPAA_ERROR_NULL;
+	if (!frame->threshold_known)
+		return FLIPAA_ERROR_STATE;
+	*threshold = frame->threshold;
+	return FLIPAA_OK;
+}
+
+flipaa_status flipaa_frame_set_previous_mean(flipaa_frame *frame, double mean)
+{
+	if (!frame)
+		return FLIPAA_ERROR_NULL;
+	if (frame->cfg.threshold_mode != FLIPAA_THRESHOLD_PREVIOUS)
+		return FLIPAA_ERROR_STATE;
+	if (!fa_in_range(mean, 0.0, 4.0))
+		return FLIPAA_ERROR_THRESHOLD;
+	set_threshold(frame, clamp_threshold(frame, frame->cfg.threshold_scale * mean));
+	return FLIPAA_OK;
+}
+
+flipaa_status flipaa_frame_mean(const flipaa_frame *frame, double *mean)
+{
+	uint64_t sum, count;
+	if (!frame || !mean)
+		return FLIPAA_ERROR_NULL;
+	sum = atomic_load(&((flipaa_frame *)frame)->grad_sum);
+	count = atomic_load(&((flipaa_frame *)frame)->grad_count);
+	if (count == 0)
+		return FLIPAA_ERROR_STATE;
+	*mean = ((double)sum / (double)count) / frame->unit;
+	return FLIPAA_OK;
+}
+
+flipaa_status flipaa_presample(flipaa_frame *frame, const flipaa_rect *tile,
+                               flipaa_trace_fn trace, void *user, flipaa_stats *stats)
+{
+	flipaa_stats local;
+	fa_tracer tr;
+	flipaa_status st;
+	if (!frame || !tile || !trace)
+		return FLIPAA_ERROR_NULL;
+	if (frame->cfg.threshold_mode != FLIPAA_THRESHOLD_FRAME || frame->presample_done)
+		return FLIPAA_ERROR_STATE;
+	if (!fa_rect_valid(tile) || !fa_rect_inside(tile, &frame->win))
+		return FLIPAA_ERROR_RECT;
+	memset(&local, 0, sizeof local);
+	fa_tracer_init(&tr, trace, user, &local);
+	st = fa_trace_store(frame, &frame->store, tile, &tr);
+	if (stats)
+		flipaa_stats_add(stats, &local);
+	return st;
+}
+
+/* Budget histogram: FA_HIST_BINS bins of (gradient >> shift), the shift
+ * chosen so the metric's largest gradient fits. */
+#define FA_HIST_BINS 65536u
+static int hist_shift(flipaa_metric m)
+{
+	return m == FLIPAA_METRIC_SUM ? 2 : (m == FLIPAA_METRIC_MAX ? 0 : 9);
+}
+
+/* refine_budget: the threshold that the budget's share of the window's
+ * pixels exceed, from the histogram of their largest gradients. */
+static double budget_threshold(const flipaa_frame *frame, const uint64_t *hist, uint64_t pixels)
+{
+	/* walk down from the largest gradients until the budget is used up;
+	 * the bin that crosses it is refined whole (ties cannot be split
+	 * without looking at positions, and leaving a crowded top bin
+	 * unrefined would refine nothing on a frame of hard edges) */
+	uint64_t allowed = (uint64_t)floor(frame->cfg.refine_budget * (double)pixels);
+	uint64_t above = 0;
+	int64_t b = FA_HIST_BINS - 1;
+	while (b > 0 && above < allowed) {
+		above += hist[b];
+		b--;
+	}
+	/* refine the pixels above bin b */
+	return (double)((((uint64_t)b + 1) << hist_shift(frame->cfg.metric)) - 1) / frame->unit;
+}
+
+flipaa_status flipaa_frame_finish_presample(flipaa_frame *frame)
+{
+	fa_scratch_size size;
+	fa_scratch sc;
+	fa_rowbuf *rb = &sc.rb;
+	uint64_t *hist = NULL;
+	uint64_t sum = 0, count = 0, pixels = 0;
+	int j, p, pairs, shift;
+	double mean;
+	flipaa_status status;
+	if (!frame)
+		return FLIPAA_ERROR_NULL;
+	if (frame->cfg.threshold_mode != FLIPAA_THRESHOLD_FRAME || frame->presample_done)
+		return FLIPAA_ERROR_STATE;
+	memset(&size, 0, sizeof size);
+	size.row = (size_t)(frame->win.x1 - frame->win.x0);
+	status = fa_scratch_alloc(&frame->cfg, &size, &sc);
+	if (status != FLIPAA_OK)
+		return status;
+	if (frame->cfg.refine_budget > 0.0) {
+		hist = (uint64_t *)fa_alloc(&frame->cfg, FA_HIST_BINS * sizeof(uint64_t));
+		if (!hist) {
+			fa_scratch_free(&frame->cfg, &sc);
+			return FLIPAA_ERROR_NOMEM;
+		}
+		memset(hist, 0, FA_HIST_BINS * sizeof(uint64_t));
+	}
+	pairs = fa_primary_pairs(frame->cfg.primary);
+	shift = hist_shift(frame->cfg.metric);
+	/* exact integer sum: the same bits for any tiling or thread count */
+	for (j = frame->win.y0; j < frame->win.y1; j++) {
+		fa_row_gradients(frame, &frame->store, frame->win.x0, j, rb);
+		for (p = 0; p < rb->n; p++) {
+			if (rb->bad[p])
+				continue;
+			sum += rb->gsum[p];
+			count += (uint64_t)pairs;
+			if (hist) {
+				uint32_t g = rb->gmax[p];
+				if (frame->cfg.flags & FLIPAA_FLAG_NEIGHBOUR) {
+					uint32_t gn = fa_neighbour_gradient(frame, &frame->store, frame->win.x0 + p, j);
+					g = gn > g ? gn : g;
+				}
+				g >>= shift;
+				hist[g < FA_HIST_BINS ? g : FA_HIST_BINS - 1]++;
+				pixels++;
+			}
+		}
+	}
+	fa_scratch_free(&frame->cfg, &sc);
+	atomic_store(&frame->grad_sum, sum);
+	atomic_store(&frame->grad_count, count);
+	mean = count ? ((double)sum / (double)count) / frame->unit : 0.0;
+	if (hist) {
+		double t = budget_threshold(frame, hist, pixels);
+		fa_free(&frame->cfg, hist);
+		set_threshold(frame, clamp_threshold(frame, t));
+	} else {
+		set_threshold(frame, clamp_threshold(frame, frame->cfg.threshold_scale * mean));
+	}
+	frame->presample_done = 1;
+	return FLIPAA_OK;
+}

@@ -1,0 +1,308 @@
+/*
+ * refine.c - refinement strategies: which extra samples a refined pixel
+ * gets and how they are weighed.
+ *
+ * Copyright (C) 2026 the flipaa authors.
+ * SPDX-License-Identifier: AGPL-3.0-or-later
+ *
+ * A strategy is a fa_refine_fn (flipaa_impl.h), chosen once per frame by
+ * fa_select_refiner from the configuration and called by the tile for every
+ * pixel whose decision says "refine".  It traces its samples through the
+ * tracer (which counts them by kind) and returns their weighted sum and
+ * total weight; the tile adds the primary samples and divides.  To add a
+ * strategy: write its fa_refine_fn here, give it a fa_refiner, and let
+ * fa_select_refiner return it for the configuration that asks for it.
+ *
+ * Both strategies trace the first level (cfg.refine) in full.  They differ
+ * in the second level (cfg.escalate):
+ *   whole      the whole escalation pattern when the range of all the
+ *              pixel's finite samples exceeds the escalation threshold;
+ *              every sample weighs 1.
+ *   quadrants  (FLIPAA_FLAG_QUADRANTS) only the escalation samples of the
+ *              quadrants that a differing pair of nearby samples crosses;
+ *              a stratified box filter (each quadrant's mean weighs the
+ *              same).
+ */
+#include "flipaa_impl.h"
+
+#include <string.h>
+
+/* Put refinement point s (u[s], v[s]) of pixel (i, j) at this level into
+ * lane l of p, jittered by the sample's own hash (so the position does not
+ * depend on which other samples share the packet). */
+static void set_refine_lane(const flipaa_frame *fr, fa_packet *p, int l, int i, int j,
+                            int level, int s, const double *u, const double *v, double stratum)
+{
+	double du = 0.0, dv = 0.0;
+	if (fr->cfg.jitter > 0.0) {
+		du = fr->cfg.jitter * stratum * (fa_jitter_hash(i, j, level, s, 0) - 0.5);
+		dv = fr->cfg.jitter * stratum * (fa_jitter_hash(i, j, level, s, 1) - 0.5);
+	}
+	p->valid[l] = -1;
+	p->x[l] = i - 0.5 + u[s] + du;
+	p->y[l] = j - 0.5 + v[s] + dv;
+}
+
+static unsigned rays_kind(int level)
+{
+	return level == 1 ? FLIPAA_RAYS_REFINE : FLIPAA_RAYS_ESCALATE;
+}
+
+/* ------------------------------------------------------------------------- */
+/* whole: every sample of both levels, equal weights                         */
+/* ------------------------------------------------------------------------- */
+
+/* The running state of a whole-pixel refinement. */
+typedef struct fa_whole {
+	int samples;            /* finite refinement samples so far */
+	int have_range;         /* lo/hi hold some finite sample */
+	uint16_t lo[4], hi[4];  /* per-channel range of the finite samples, primaries included */
+} fa_whole;
+
+/* Trace one level of pixel (i, j) with `pattern`: adds each packet's sum to
+ * sum[] and the finite samples to the count and range of w. */
+static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, int i, int j,
+                                 flipaa_refine pattern, int level, float sum[5], fa_whole *w)
+{
+	double u[16], v[16], stratum;
+	int n = fa_refine_points(pattern, i, j, u, v, &stratum), base, l, ch;
+	for (base = 0; base < n; base += 4) {
+		fa_packet p;
+		fa_sample smp[4];
+		float lane[4][5];
+		for (l = 0; l < 4; l++)
+			set_refine_lane(fr, &p, l, i, j, level, base + l, u, v, stratum);
+		if (fa_trace_packet(tr, &p, rays_kind(level)))
+			return FLIPAA_ERROR_ABORTED;
+		for (l = 0; l < 4; l++) {
+			fa_fill_sample(fr, &smp[l], &p, l);
+			for (ch = 0; ch < 5; ch++)
+				lane[l][ch] = smp[l].bad ? 0.0f : smp[l].c[ch];
+			if (smp[l].bad) {
+				tr->stats->nonfinite_samples++;
+				continue;
+			}
+			w->samples++;
+			for (ch = 0; ch < 4; ch++) {
+				if (!w->have_range || smp[l].e[ch] < w->lo[ch]) w->lo[ch] = smp[l].e[ch];
+				if (!w->have_range || smp[l].e[ch] > w->hi[ch]) w->hi[ch] = smp[l].e[ch];
+			}
+			w->have_range = 1;
+		}
+		/* pair-wise within the packet, then into the level's sum */
+		for (ch = 0; ch < 5; ch++)
+			sum[ch] = sum[ch] + ((lane[0][ch] + lane[1][ch]) + (lane[2][ch] + lane[3][ch]));
+	}
+	return FLIPAA_OK;
+}
+
+/* The sample range of a refined pixel in integer metric units: the metric
+ * applied to (hi - lo) per channel. */
+static uint32_t range_metric(flipaa_metric m, const uint16_t lo[4], const uint16_t hi[4])
+{
+	uint16_t z[4] = { 0, 0, 0, 0 }, d[4];
+	int ch;
+	for (ch = 0; ch < 4; ch++)
+		d[ch] = (uint16_t)(hi[ch] - lo[ch]);
+	if (m == FLIPAA_METRIC_LUMA) {
+		/* luma range is not the luma of the channel ranges; bound it by
+		 * the channel ranges with the luma weights (never below the
+		 * true range, so escalation errs towards more samples) */
+		return (uint32_t)(FA_LUMA_R * d[0] + FA_LUMA_G * d[1] + FA_LUMA_B * d[2]) + FA_LUMA_ONE * d[3];
+	}
+	return fa_metric_diff(m, d, z);
+}
+
+static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr,
+                                  const fa_pixel *px, fa_refined *out)
+{
+	const flipaa_config *cfg = &fr->cfg;
+	float first[5] = { 0, 0, 0, 0, 0 }, second[5] = { 0, 0, 0, 0, 0 };
+	fa_whole w;
+	flipaa_status st;
+	int ch;
+	w.samples = 0;
+	w.have_range = px->have_range;
+	memcpy(w.lo, px->lo, sizeof w.lo);
+	memcpy(w.hi, px->hi, sizeof w.hi);
+	out->escalated = 0;
+	st = whole_level(fr, tr, px->i, px->j, cfg->refine, 1, first, &w);
+	if (st != FLIPAA_OK)
+		return st;
+	if (cfg->escalate != FLIPAA_REFINE_NONE && w.have_range &&
+	    (uint64_t)range_metric(cfg->metric, w.lo, w.hi) > fr->escalate_above) {
+		st = whole_level(fr, tr, px->i, px->j, cfg->escalate, 2, second, &w);
+		if (st != FLIPAA_OK)
+			return st;
+		out->escalated = 1;
+	}
+	for (ch = 0; ch < 5; ch++)
+		out->sum[ch] = first[ch] + second[ch];
+	out->weight = (float)w.samples;
+	out->samples = w.samples;
+	return FLIPAA_OK;
+}
+
+/* ------------------------------------------------------------------------- */
+/* quadrants: escalate only where an edge runs, stratified box filter        */
+/* ------------------------------------------------------------------------- */
+#define FA_QUADRANTS_ALL 0xfu
+
+/* Three of the four quadrant bits set. */
+static int three_of_four_quadrants(unsigned mask)
+{
+	return mask == 0x7u || mask == 0xbu || mask == 0xdu || mask == 0xeu;
+}
+
+/* Per-quadrant sums of the finite refinement samples. */
+typedef struct fa_quad_sums {
+	float sum[4][5];
+	int n[4];
+	int samples;          /* finite refinement samples, all quadrants */
+} fa_quad_sums;
+
+/* The quadrants that need escalation: those crossed by a pair of nearby
+ * samples (primary prim[0..k-1], first level first[0..nfirst-1]) that
+ * differ by more than the escalation threshold. */
+static unsigned quadrants_to_escalate(const flipaa_frame *fr, const fa_qlayout *lay,
+                                      const fa_sample *const prim[4], int k,
+                                      const fa_sample *first, int nfirst)
+{
+	const fa_sample *all[FA_QSLOTS];
+	unsigned esc = 0;
+	int s, p;
+	for (s = 0; s < k; s++)
+		all[s] = prim[s];
+	for (s = 0; s < nfirst; s++)
+		all[k + s] = &first[s];
+	for (p = 0; p < lay->npairs; p++) {
+		const fa_sample *a = all[lay->pair[p].a], *b = all[lay->pair[p].b];
+		if (a->bad || b->bad || (esc | lay->pair[p].mask) == esc)
+			continue;
+		if ((uint64_t)fa_metric_diff(fr->cfg.metric, a->e, b->e) > fr->escalate_above)
+			esc |= lay->pair[p].mask;
+	}
+	/* three flagged quadrants escalate the whole pixel: a lone unflagged
+	 * quadrant's one sample would otherwise weigh as much as five, which
+	 * measured worse on moire (README) */
+	if (three_of_four_quadrants(esc))
+		esc = FA_QUADRANTS_ALL;
+	return esc;
+}
+
+/* Trace the points of `pattern` whose quadrant (quad[s]) is in `quadrants`
+ * and add the finite ones to qs; level 1 also keeps every traced sample in
+ * keep[s] (NULL at level 2).  Returns the number of points of the pattern. */
+static flipaa_status quadrant_level(const flipaa_frame *fr, const fa_tracer *tr, int i, int j,
+                                    flipaa_refine pattern, int level, const uint8_t *quad,
+                                    unsigned quadrants, fa_sample *keep, fa_quad_sums *qs,
+                                    int *npoints)
+{
+	double u[16], v[16], stratum;
+	int pick[16], npick = 0, n, s, l, ch, base;
+	n = fa_refine_points(pattern, i, j, u, v, &stratum);
+	*npoints = n;
+	for (s = 0; s < n; s++)
+		if ((quadrants >> quad[s]) & 1u)
+			pick[npick++] = s;
+	for (base = 0; base < npick; base += 4) {
+		fa_packet p;
+		for (l = 0; l < 4; l++) {
+			if (base + l < npick) {
+				set_refine_lane(fr, &p, l, i, j, level, pick[base + l], u, v, stratum);
+			} else {
+				p.valid[l] = 0;
+				p.x[l] = p.y[l] = 0.0;
+			}
+		}
+		if (fa_trace_packet(tr, &p, rays_kind(level)))
+			return FLIPAA_ERROR_ABORTED;
+		for (l = 0; l < 4 && base + l < npick; l++) {
+			fa_sample tmp, *smp;
+			int q;
+			s = pick[base + l];
+			smp = keep ? &keep[s] : &tmp;
+			fa_fill_sample(fr, smp, &p, l);
+			if (smp->bad) {
+				tr->stats->nonfinite_samples++;
+				continue;
+			}
+			q = quad[s];
+			for (ch = 0; ch < 5; ch++)
+				qs->sum[q][ch] = qs->sum[q][ch] + smp->c[ch];
+			qs->n[q]++;
+			qs->samples++;
+		}
+	}
+	return FLIPAA_OK;
+}
+
+/* The refinement samples as a stratified box filter: each quadrant's
+ * samples are averaged and the quadrants weigh the same, so a quadrant with
+ * more samples does not pull the pixel towards its colour.  sum gets m x
+ * the sum of the quadrant means and weight m x the number of quadrants with
+ * a finite sample, m being the largest quadrant count: with every quadrant
+ * escalated (or none) that is exactly the plain sum and count. */
+static void combine_quadrants(const fa_quad_sums *qs, fa_refined *out)
+{
+	int m = 0, q, ch;
+	for (q = 0; q < 4; q++)
+		if (qs->n[q] > m)
+			m = qs->n[q];
+	for (ch = 0; ch < 5; ch++)
+		out->sum[ch] = 0.0f;
+	out->weight = 0.0f;
+	for (q = 0; q < 4; q++) {
+		if (qs->n[q] == 0)
+			continue;
+		for (ch = 0; ch < 5; ch++)
+			out->sum[ch] = out->sum[ch] +
+			               (qs->n[q] == m ? qs->sum[q][ch] : qs->sum[q][ch] * ((float)m / (float)qs->n[q]));
+		out->weight = out->weight + (float)m;
+	}
+	out->samples = qs->samples;
+}
+
+static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *tr,
+                                      const fa_pixel *px, fa_refined *out)
+{
+	const flipaa_config *cfg = &fr->cfg;
+	const fa_qlayout *lay = &fr->quad[(px->i & 1) | ((px->j & 1) << 1)];
+	fa_sample first[16];
+	fa_quad_sums qs;
+	flipaa_status st;
+	int nfirst, nsecond;
+	memset(&qs, 0, sizeof qs);
+	out->escalated = 0;
+	st = quadrant_level(fr, tr, px->i, px->j, cfg->refine, 1, lay->quad1, FA_QUADRANTS_ALL,
+	                    first, &qs, &nfirst);
+	if (st != FLIPAA_OK)
+		return st;
+	if (cfg->escalate != FLIPAA_REFINE_NONE) {
+		unsigned esc = quadrants_to_escalate(fr, lay, px->prim, px->k, first, nfirst);
+		if (esc) {
+			out->escalated = 1;
+			st = quadrant_level(fr, tr, px->i, px->j, cfg->escalate, 2, lay->quad2, esc,
+			                    NULL, &qs, &nsecond);
+			if (st != FLIPAA_OK)
+				return st;
+		}
+	}
+	combine_quadrants(&qs, out);
+	return FLIPAA_OK;
+}
+
+/* ------------------------------------------------------------------------- */
+/* Choice                                                                    */
+/* ------------------------------------------------------------------------- */
+static const fa_refiner refiner_whole = { "whole", refine_whole };
+static const fa_refiner refiner_quadrants = { "quadrants", refine_quadrants };
+
+const fa_refiner *fa_select_refiner(const flipaa_config *cfg)
+{
+	if (cfg->refine == FLIPAA_REFINE_NONE)
+		return NULL;
+	if (cfg->flags & FLIPAA_FLAG_QUADRANTS)
+		return &refiner_quadrants;
+	return &refiner_whole;
+}

@@ -1,0 +1,67 @@
+/*
+ * scratch.c - per-call scratch: one allocation, laid out in one place for
+ * every caller (a tile call, the end of the presample pass).
+ *
+ * Copyright (C) 2026 the flipaa authors.
+ * SPDX-License-Identifier: AGPL-3.0-or-later
+ *
+ * One allocation per call keeps the allocator's failure points few and
+ * countable (the tests inject failures through cfg->allocator).  Every
+ * buffer starts on a 16-byte boundary.
+ */
+#include "flipaa_impl.h"
+
+enum {
+	PART_ROW_E, PART_ROW_BAD, PART_ROW_GMAX, PART_ROW_GSUM, PART_DECISION,
+	PART_PRIM_COLOUR, PART_REFINED_SUM, PART_COUNT, PART_PRIM_WEIGHT, PART_SAMPLES,
+	PART_OUT, PART_COUNTS, PARTS
+};
+
+flipaa_status fa_scratch_alloc(const flipaa_config *cfg, const fa_scratch_size *size, fa_scratch *sc)
+{
+	/* elements and element size of each part */
+	const size_t count[PARTS] = {
+		16 * size->row, size->row, size->row, size->row, size->decide,
+		20 * size->resolve, 5 * size->resolve, size->resolve, size->resolve, size->samples,
+		5 * size->tile, size->tile
+	};
+	const size_t elem[PARTS] = {
+		sizeof(uint16_t), 1, sizeof(uint32_t), sizeof(uint32_t), 1,
+		sizeof(float), sizeof(float), sizeof(float), sizeof(float), sizeof(fa_sample),
+		sizeof(float), 1
+	};
+	size_t offset[PARTS], total = 0;
+	int q;
+	for (q = 0; q < PARTS; q++) {
+		size_t bytes;
+		if (!fa_mul_size(count[q], elem[q], &bytes) || bytes > SIZE_MAX - 16 - total)
+			return FLIPAA_ERROR_NOMEM;
+		offset[q] = total;
+		total += (bytes + 15) & ~(size_t)15;
+	}
+	sc->mem = (unsigned char *)fa_alloc(cfg, total);
+	if (!sc->mem)
+		return FLIPAA_ERROR_NOMEM;
+#define FA_PART(type, q) (count[q] ? (type)(void *)(sc->mem + offset[q]) : NULL)
+	sc->rb.n = (int)size->row;
+	sc->rb.e = FA_PART(uint16_t *, PART_ROW_E);
+	sc->rb.bad = FA_PART(uint8_t *, PART_ROW_BAD);
+	sc->rb.gmax = FA_PART(uint32_t *, PART_ROW_GMAX);
+	sc->rb.gsum = FA_PART(uint32_t *, PART_ROW_GSUM);
+	sc->decision = FA_PART(uint8_t *, PART_DECISION);
+	sc->prim_colour = FA_PART(float *, PART_PRIM_COLOUR);
+	sc->refined_sum = FA_PART(float *, PART_REFINED_SUM);
+	sc->count = FA_PART(float *, PART_COUNT);
+	sc->prim_weight = FA_PART(float *, PART_PRIM_WEIGHT);
+	sc->samples = FA_PART(fa_sample *, PART_SAMPLES);
+	sc->out = FA_PART(float *, PART_OUT);
+	sc->counts = FA_PART(uint8_t *, PART_COUNTS);
+#undef FA_PART
+	return FLIPAA_OK;
+}
+
+void fa_scratch_free(const flipaa_config *cfg, fa_scratch *sc)
+{
+	fa_free(cfg, sc->mem);
+	sc->mem = NULL;
+}

@@ -1,0 +1,221 @@
+/*
+ * tile.c - one tile call: plan, scratch, decisions, gathering each pixel's
+ * primary samples, refinement through the frame's strategy, resolve and
+ * copy-out.
+ *
+ * Copyright (C) 2026 the flipaa authors.
+ * SPDX-License-Identifier: AGPL-3.0-or-later
+ */
+#include "flipaa_impl.h"
+
+#include <string.h>
+
+/* The pixels a tile call reads beyond its own. */
+typedef struct fa_tile_plan {
+	flipaa_rect tile;
+	flipaa_rect decide;    /* pixels whose decisions the tile needs */
+	flipaa_rect sampled;   /* pixels whose primary samples it needs */
+	int one_pass;          /* FIXED/PREVIOUS: the call traces its own primaries */
+} fa_tile_plan;
+
+/* Decisions per aligned 2x2 block need the block mates' gradients;
+ * NEIGHBOUR needs the next samples along each edge line.  One-pass modes
+ * look beyond the window (the image is the bound), so a partial render
+ * decides exactly like the full one; frame mode only has the window's
+ * samples. */
+static void plan_tile(const flipaa_frame *fr, const flipaa_rect *tile, fa_tile_plan *pl)
+{
+	flipaa_rect bound = fr->win, dec = *tile, need;
+	pl->tile = *tile;
+	pl->one_pass = fr->cfg.threshold_mode != FLIPAA_THRESHOLD_FRAME;
+	if (pl->one_pass) {
+		bound.x0 = 0; bound.y0 = 0; bound.x1 = fr->width; bound.y1 = fr->height;
+	}
+	if (fr->cfg.flags & FLIPAA_FLAG_BLOCK2X2) {
+		dec.x0 = fa_imax(dec.x0 & ~1, bound.x0);
+		dec.y0 = fa_imax(dec.y0 & ~1, bound.y0);
+		dec.x1 = fa_imin((dec.x1 + 1) & ~1, bound.x1);
+		dec.y1 = fa_imin((dec.y1 + 1) & ~1, bound.y1);
+	}
+	need = dec;
+	if (fr->cfg.flags & FLIPAA_FLAG_NEIGHBOUR) {
+		need.x0 = fa_imax(need.x0 - 1, bound.x0);
+		need.y0 = fa_imax(need.y0 - 1, bound.y0);
+		need.x1 = fa_imin(need.x1 + 1, bound.x1);
+		need.y1 = fa_imin(need.y1 + 1, bound.y1);
+	}
+	pl->decide = dec;
+	pl->sampled = need;
+}
+
+/* Pixel (x, j), column p of a tile tw wide: its primary samples into px,
+ * their colours into the resolve buffer (non-finite ones as 0) and the
+ * number of finite ones into *good. */
+static void gather_pixel(const flipaa_frame *fr, const fa_store *st, int x, int j, int p, int tw,
+                         fa_scratch *sc, fa_pixel *px, int *good)
+{
+	fa_ref refs[4];
+	int s, ch;
+	px->i = x;
+	px->j = j;
+	px->k = fa_pixel_refs(fr->cfg.primary, x, j, refs);
+	px->have_range = 0;
+	*good = 0;
+	memset(px->lo, 0, sizeof px->lo);
+	memset(px->hi, 0, sizeof px->hi);
+	for (s = 0; s < 4; s++)
+		px->prim[s] = NULL;
+	for (s = 0; s < px->k; s++) {
+		const fa_sample *smp = &st->s[fa_store_index(st, &refs[s])];
+		px->prim[s] = smp;
+		for (ch = 0; ch < 5; ch++)
+			sc->prim_colour[(s * 5 + ch) * tw + p] = smp->bad ? 0.0f : smp->c[ch];
+		if (smp->bad)
+			continue;
+		(*good)++;
+		for (ch = 0; ch < 4; ch++) {
+			if (!px->have_range || smp->e[ch] < px->lo[ch]) px->lo[ch] = smp->e[ch];
+			if (!px->have_range || smp->e[ch] > px->hi[ch]) px->hi[ch] = smp->e[ch];
+		}
+		px->have_range = 1;
+	}
+}
+
+/* Row j of the tile: gather, refine where the decisions say so, weigh and
+ * resolve into the staged output. */
+static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, const fa_tile_plan *pl,
+                                int j, const fa_tracer *tr, fa_scratch *sc, int want_counts)
+{
+	const flipaa_rect *tile = &pl->tile;
+	int tw = tile->x1 - tile->x0, dw = pl->decide.x1 - pl->decide.x0, p, k = 0, ch;
+	fa_resolve_job job;
+	for (p = 0; p < tw; p++) {
+		int x = tile->x0 + p, good;
+		uint8_t decision = sc->decision[(size_t)(j - pl->decide.y0) * dw + (x - pl->decide.x0)];
+		fa_pixel px;
+		fa_refined ref;
+		memset(&ref, 0, sizeof ref);
+		gather_pixel(fr, st, x, j, p, tw, sc, &px, &good);
+		k = px.k;
+		if (decision && fr->refiner) {
+			flipaa_status status;
+			tr->stats->pixels_refined++;
+			status = fr->refiner->refine(fr, tr, &px, &ref);
+			if (status != FLIPAA_OK)
+				return status;
+			if (ref.escalated)
+				tr->stats->pixels_escalated++;
+		}
+		for (ch = 0; ch < 5; ch++)
+			sc->refined_sum[ch * tw + p] = ref.sum[ch];
+		if (ref.samples > 0) {
+			sc->prim_weight[p] = (float)fr->cfg.primary_weight;
+			sc->count[p] = (float)good * sc->prim_weight[p] + ref.weight;
+		} else {
+			sc->prim_weight[p] = 1.0f;
+			sc->count[p] = (float)good;
+		}
+		if (want_counts)
+			sc->counts[(size_t)(j - tile->y0) * tw + p] = (uint8_t)(good + ref.samples);
+	}
+	job.n = tw;
+	job.k = k;
+	job.stride = tw;
+	job.c = sc->prim_colour;
+	job.rsum = sc->refined_sum;
+	job.count = sc->count;
+	job.pw = sc->prim_weight;
+	job.out = sc->out + (size_t)(j - tile->y0) * tw * 5;
+	job.out_pixel_stride = 5;
+	fr->k->resolve(&job);
+	return FLIPAA_OK;
+}
+
+static flipaa_status check_tile_call(const flipaa_frame *frame, const flipaa_rect *tile,
+                                     flipaa_trace_fn trace, const float *out, size_t out_stride,
+                                     const uint8_t *counts, size_t counts_stride)
+{
+	size_t tw;
+	if (!frame || !tile || !trace || !out)
+		return FLIPAA_ERROR_NULL;
+	if (!fa_rect_valid(tile) || !fa_rect_inside(tile, &frame->win))
+		return FLIPAA_ERROR_RECT;
+	tw = (size_t)(tile->x1 - tile->x0);
+	if (out_stride < tw * 5 || (counts && counts_stride < tw))
+		return FLIPAA_ERROR_STRIDE;
+	if (frame->cfg.threshold_mode == FLIPAA_THRESHOLD_FRAME && !frame->presample_done)
+		return FLIPAA_ERROR_STATE;
+	return FLIPAA_OK;
+}
+
+flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
+                                 flipaa_trace_fn trace, void *user,
+                                 float *out, size_t out_stride,
+                                 uint8_t *counts, size_t counts_stride,
+                                 flipaa_stats *stats)
+{
+	const flipaa_config *cfg;
+	flipaa_stats local;
+	fa_tracer tr;
+	fa_tile_plan pl;
+	fa_store own_store, *st;
+	fa_scratch_size size;
+	fa_scratch sc;
+	flipaa_status status = check_tile_call(frame, tile, trace, out, out_stride, counts, counts_stride);
+	int tw, th, j;
+	uint64_t gsum = 0, gcount = 0;
+
+	if (status != FLIPAA_OK)
+		return status;
+	cfg = &frame->cfg;
+	plan_tile(frame, tile, &pl);
+	tw = tile->x1 - tile->x0;
+	th = tile->y1 - tile->y0;
+	memset(&local, 0, sizeof local);
+	fa_tracer_init(&tr, trace, user, &local);
+
+	memset(&own_store, 0, sizeof own_store);
+	if (pl.one_pass)
+		fa_store_ranges(cfg->primary, &pl.sampled, &own_store);
+	memset(&size, 0, sizeof size);
+	size.row = (size_t)(pl.decide.x1 - pl.decide.x0);
+	size.decide = size.row * (size_t)(pl.decide.y1 - pl.decide.y0);
+	size.resolve = (size_t)tw;
+	size.tile = (size_t)tw * (size_t)th;
+	size.samples = pl.one_pass ? own_store.count : 0;
+	status = fa_scratch_alloc(cfg, &size, &sc);
+	if (status != FLIPAA_OK)
+		return status;
+
+	if (pl.one_pass) {
+		own_store.s = sc.samples;
+		status = fa_trace_store(frame, &own_store, NULL, &tr);
+		if (status != FLIPAA_OK)
+			goto done;
+		st = &own_store;
+	} else {
+		st = &frame->store;
+	}
+	fa_decide(frame, st, &pl.decide, pl.one_pass ? tile : NULL, &sc, &gsum, &gcount);
+	for (j = tile->y0; j < tile->y1; j++) {
+		status = render_row(frame, st, &pl, j, &tr, &sc, counts != NULL);
+		if (status != FLIPAA_OK)
+			goto done;
+	}
+	for (j = 0; j < th; j++) {
+		memcpy(out + (size_t)j * out_stride, sc.out + (size_t)j * tw * 5, (size_t)tw * 5 * sizeof(float));
+		if (counts)
+			memcpy(counts + (size_t)j * counts_stride, sc.counts + (size_t)j * tw, (size_t)tw);
+	}
+	local.pixels += (uint64_t)tw * (uint64_t)th;
+	if (pl.one_pass) {
+		atomic_fetch_add(&frame->grad_sum, gsum);
+		atomic_fetch_add(&frame->grad_count, gcount);
+	}
+
+done:
+	fa_scratch_free(cfg, &sc);
+	if (stats)
+		flipaa_stats_add(stats, &local);
+	return status;
+}
