@@ -196,7 +196,10 @@ if [ -n "$sanitize" ]; then
 	mkdir -p "$out/libflipaa"
 	cflags="-std=c11 -ffp-contract=off -fno-fast-math -Wall -Wextra -DFLIPAA_HAVE_X86=1 $configure_cxxflags"
 	objs=
-	for f in flipaa patterns kernels_scalar dispatch kernels_sse2 kernels_sse41; do
+	# the portable files as src/local.am lists them, then the ISA ones
+	portable=$(sed -n '/^FLIPAA_PORTABLE_SOURCES *=/,/[^\\]$/s|.*src/\([a-z_0-9]*\)\.c.*|\1|p' "$srcdir/src/local.am")
+	[ -n "$portable" ] || die "no FLIPAA_PORTABLE_SOURCES in src/local.am"
+	for f in $portable kernels_sse2 kernels_sse41; do
 		case $f in
 			kernels_sse2) isa=-msse2 ;;
 			kernels_sse41) isa=-msse4.1 ;;

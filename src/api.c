@@ -1,5 +1,6 @@
 /*
- * api.c - status strings, presets and the validation of a configuration.
+ * api.c - status strings, names (presets, threshold modes, ISAs), presets
+ * and the validation of a configuration.
  *
  * Copyright (C) 2026 the flipaa authors.
  * SPDX-License-Identifier: AGPL-3.0-or-later
@@ -18,11 +19,11 @@ const char *flipaa_status_string(flipaa_status status)
 	case FLIPAA_ERROR_NULL:      return "a required pointer argument is NULL";
 	case FLIPAA_ERROR_SIZE:      return "image width and height must be 1..65536";
 	case FLIPAA_ERROR_RECT:      return "rectangle is empty or not inside the image/window";
-	case FLIPAA_ERROR_PRESET:    return "unknown preset (valid: paper-tri, paper-quad, fast, high)";
-	case FLIPAA_ERROR_THRESHOLD: return "threshold settings out of range (threshold, floor, cap 0..4; scales >0..1000; no NaN)";
+	case FLIPAA_ERROR_PRESET:    return "unknown preset";
+	case FLIPAA_ERROR_THRESHOLD: return "threshold settings out of range (threshold, floor, cap, mean 0..4; scales >0..1000; primary weight 0..1; no NaN)";
 	case FLIPAA_ERROR_GAMMA:     return "gamma must be 0.1..10";
 	case FLIPAA_ERROR_JITTER:    return "jitter must be 0..1";
-	case FLIPAA_ERROR_OPTION:    return "unknown pattern, refinement, metric, mode, flag or allocator combination";
+	case FLIPAA_ERROR_OPTION:    return "unknown pattern, refinement, mode, ISA, flag or allocator combination";
 	case FLIPAA_ERROR_NOMEM:     return "out of memory";
 	case FLIPAA_ERROR_STATE:     return "call out of order for the frame's threshold mode";
 	case FLIPAA_ERROR_ABORTED:   return "aborted by the trace callback";
@@ -33,32 +34,81 @@ const char *flipaa_status_string(flipaa_status status)
 }
 
 /* ------------------------------------------------------------------------- */
-/* Presets and configuration                                                 */
+/* Names: the one list of each                                               */
 /* ------------------------------------------------------------------------- */
 static const char *const preset_names[FLIPAA_PRESET_COUNT] = {
 	"paper-tri", "paper-quad", "fast", "high"
 };
+static const char *const threshold_mode_names[FLIPAA_THRESHOLD_MODE_COUNT] = {
+	"frame", "previous", "fixed"
+};
+static const char *const isa_names[FLIPAA_ISA_COUNT] = {
+	"auto", "scalar", "sse2", "sse41"
+};
 
-const char *flipaa_preset_name(flipaa_preset preset)
+/* The index of name in names[0..count-1] into *index: FLIPAA_OK,
+ * FLIPAA_ERROR_NULL, or `unknown` if it is not there. */
+static flipaa_status find_name(const char *const *names, int count, const char *name,
+                               const void *out, int *index, flipaa_status unknown)
 {
-	if ((unsigned)preset >= FLIPAA_PRESET_COUNT)
-		return NULL;
-	return preset_names[preset];
-}
-
-flipaa_status flipaa_preset_from_name(const char *name, flipaa_preset *preset)
-{
-	int p;
-	if (!name || !preset)
+	int i;
+	if (!name || !out)
 		return FLIPAA_ERROR_NULL;
-	for (p = 0; p < FLIPAA_PRESET_COUNT; p++) {
-		if (strcmp(name, preset_names[p]) == 0) {
-			*preset = (flipaa_preset)p;
+	for (i = 0; i < count; i++) {
+		if (strcmp(name, names[i]) == 0) {
+			*index = i;
 			return FLIPAA_OK;
 		}
 	}
-	return FLIPAA_ERROR_PRESET;
+	return unknown;
 }
+
+const char *flipaa_preset_name(flipaa_preset preset)
+{
+	return (unsigned)preset < FLIPAA_PRESET_COUNT ? preset_names[preset] : NULL;
+}
+
+const char *flipaa_threshold_mode_name(flipaa_threshold_mode mode)
+{
+	return (unsigned)mode < FLIPAA_THRESHOLD_MODE_COUNT ? threshold_mode_names[mode] : NULL;
+}
+
+const char *flipaa_isa_name(flipaa_isa isa)
+{
+	return (unsigned)isa < FLIPAA_ISA_COUNT ? isa_names[isa] : NULL;
+}
+
+flipaa_status flipaa_preset_from_name(const char *name, flipaa_preset *out)
+{
+	int i = 0;
+	flipaa_status st = find_name(preset_names, FLIPAA_PRESET_COUNT, name, out, &i, FLIPAA_ERROR_PRESET);
+	if (st == FLIPAA_OK)
+		*out = (flipaa_preset)i;
+	return st;
+}
+
+flipaa_status flipaa_threshold_mode_from_name(const char *name, flipaa_threshold_mode *out)
+{
+	int i = 0;
+	flipaa_status st = find_name(threshold_mode_names, FLIPAA_THRESHOLD_MODE_COUNT, name, out, &i,
+	                             FLIPAA_ERROR_OPTION);
+	if (st == FLIPAA_OK)
+		*out = (flipaa_threshold_mode)i;
+	return st;
+}
+
+flipaa_status flipaa_isa_from_name(const char *name, flipaa_isa *out)
+{
+	int i = 0;
+	flipaa_status st = find_name(isa_names, FLIPAA_ISA_COUNT, name, out, &i, FLIPAA_ERROR_OPTION);
+	if (st == FLIPAA_OK)
+		*out = (flipaa_isa)i;
+	return st;
+}
+
+/* ------------------------------------------------------------------------- */
+/* Presets and configuration                                                 */
+/* ------------------------------------------------------------------------- */
 
 flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 {
@@ -76,7 +126,6 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 	cfg->threshold_fixed = 0.3;
 	cfg->escalate_scale = 1.0;
 	cfg->primary_weight = 1.0;
-	cfg->metric = FLIPAA_METRIC_SUM;
 	cfg->use_transmit = 0;
 	cfg->gamma = 2.5;
 	cfg->jitter = 0.0;
@@ -137,9 +186,8 @@ flipaa_status flipaa_config_check(const flipaa_config *cfg)
 	if ((unsigned)cfg->primary > FLIPAA_PRIMARY_FLIPQUAD ||
 	    (unsigned)cfg->refine > FLIPAA_REFINE_NROOKS16 ||
 	    (unsigned)cfg->escalate > FLIPAA_REFINE_NROOKS16 ||
-	    (unsigned)cfg->threshold_mode > FLIPAA_THRESHOLD_FIXED ||
-	    (unsigned)cfg->metric > FLIPAA_METRIC_LUMA ||
-	    (unsigned)cfg->isa > FLIPAA_ISA_SSE41 ||
+	    (unsigned)cfg->threshold_mode >= FLIPAA_THRESHOLD_MODE_COUNT ||
+	    (unsigned)cfg->isa >= FLIPAA_ISA_COUNT ||
 	    (cfg->flags & ~FLIPAA_FLAGS_ALL) != 0)
 		return FLIPAA_ERROR_OPTION;
 	/* escalation needs a first level and a different pattern */
@@ -153,7 +201,6 @@ flipaa_status flipaa_config_check(const flipaa_config *cfg)
 	    !fa_in_range(cfg->threshold_floor, 0.0, 4.0) ||
 	    !fa_in_range(cfg->threshold_cap, 0.0, 4.0) ||
 	    !fa_in_range(cfg->threshold_fixed, 0.0, 4.0) ||
-	    !fa_in_range(cfg->refine_budget, 0.0, 1.0) ||
 	    !fa_in_range(cfg->primary_weight, 0.0, 1.0))
 		return FLIPAA_ERROR_THRESHOLD;
 	if (!fa_in_range(cfg->gamma, 0.1, 10.0))

@@ -26,45 +26,10 @@ void fa_row_gradients(const flipaa_frame *fr, const fa_store *st, int x0, int j,
 	job.n = n;
 	job.k = k;
 	job.stride = n;
-	job.metric = fr->cfg.metric;
 	job.e = rb->e;
 	job.gmax = rb->gmax;
 	job.gsum = rb->gsum;
 	fr->k->gradients(&job);
-}
-
-/* NEIGHBOUR: the largest difference between a pixel's edge samples and the
- * neighbouring samples on the same edge lines (the next pixel's sample on
- * the same H line, the next row's sample on the same V line).  These catch
- * patterns that a pixel's own samples agree on by chance (moire). */
-uint32_t fa_neighbour_gradient(const flipaa_frame *fr, const fa_store *st, int i, int j)
-{
-	fa_ref refs[4];
-	int k = fa_pixel_refs(fr->cfg.primary, i, j, refs), s;
-	uint32_t g = 0;
-	for (s = 0; s < k; s++) {
-		const fa_class_range *cr = &st->cls[refs[s].cls];
-		const fa_sample *a;
-		int d;
-		if (refs[s].cls == FA_CLASS_C)
-			continue;
-		a = &st->s[fa_store_index(st, &refs[s])];
-		for (d = -1; d <= 1; d += 2) {
-			fa_ref q = refs[s];
-			const fa_sample *b;
-			uint32_t v;
-			q.pos += d;
-			if (q.pos < cr->pos0 || q.pos >= cr->pos0 + cr->npos)
-				continue;
-			b = &st->s[fa_store_index(st, &q)];
-			if (a->bad || b->bad)
-				continue;
-			v = fa_metric_diff(fr->cfg.metric, a->e, b->e);
-			if (v > g)
-				g = v;
-		}
-	}
-	return g;
 }
 
 /* FLIPAA_FLAG_BLOCK2X2: FA_DECIDE_BLOCK on every pixel of each aligned 2x2
@@ -99,14 +64,8 @@ void fa_decide(const flipaa_frame *fr, const fa_store *st, const flipaa_rect *de
 		fa_row_gradients(fr, st, decide->x0, j, rb);
 		for (p = 0; p < dw; p++) {
 			int x = decide->x0 + p;
-			uint32_t g = rb->gmax[p];
-			if ((cfg->flags & FLIPAA_FLAG_NEIGHBOUR) && !rb->bad[p]) {
-				uint32_t gn = fa_neighbour_gradient(fr, st, x, j);
-				if (gn > g)
-					g = gn;
-			}
 			sc->decision[(size_t)(j - decide->y0) * dw + p] =
-				(rb->bad[p] || (uint64_t)g > fr->refine_above) ? FA_DECIDE_SELF : 0;
+				(rb->bad[p] || (uint64_t)rb->gmax[p] > fr->refine_above) ? FA_DECIDE_SELF : 0;
 			if (mean_of && !rb->bad[p] && x >= mean_of->x0 && x < mean_of->x1 &&
 			    j >= mean_of->y0 && j < mean_of->y1) {
 				*gsum += rb->gsum[p];

@@ -7,12 +7,12 @@
  * The choice is returned to the frame and kept there; nothing global is
  * written, so render threads share no mutable state.  AUTO takes the widest
  * ISA the CPU has, unless the environment variable FLIPAA_ISA names one
- * ("scalar", "sse2", "sse41"), which is how tests force the reference.
+ * (flipaa_isa_name: "scalar", "sse2", "sse41"), which is how tests force
+ * the reference.
  */
 #include "flipaa_impl.h"
 
 #include <stdlib.h>
-#include <string.h>
 
 static const fa_kernels kernels_scalar = {
 	FLIPAA_ISA_SCALAR, fa_gradients_scalar, fa_resolve_scalar
@@ -55,12 +55,10 @@ const fa_kernels *fa_select_kernels(flipaa_isa want)
 {
 	if (want == FLIPAA_ISA_AUTO) {
 		const char *env = getenv("FLIPAA_ISA");
-		if (env && *env) {
-			if (strcmp(env, "scalar") == 0) return kernels_for(FLIPAA_ISA_SCALAR);
-			if (strcmp(env, "sse2") == 0)   return kernels_for(FLIPAA_ISA_SSE2);
-			if (strcmp(env, "sse41") == 0)  return kernels_for(FLIPAA_ISA_SSE41);
-			/* an unknown value falls through to the CPU's best */
-		}
+		flipaa_isa forced;
+		/* an unknown value (and "auto") falls through to the CPU's best */
+		if (env && flipaa_isa_from_name(env, &forced) == FLIPAA_OK && forced != FLIPAA_ISA_AUTO)
+			return kernels_for(forced);
 		if (cpu_has(FLIPAA_ISA_SSE41)) return kernels_for(FLIPAA_ISA_SSE41);
 		if (cpu_has(FLIPAA_ISA_SSE2))  return kernels_for(FLIPAA_ISA_SSE2);
 		return &kernels_scalar;

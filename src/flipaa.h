@@ -20,9 +20,9 @@
  *      what makes the sharing work.
  *   2. Detection.  For each pixel, the gradients between every pair of its
  *      primary samples (3 for FLIPTRI, 6 for FLIPQUAD) are measured on
- *      display-encoded colour (clamped to [0,1] and raised to 1/gamma).
- *   3. Threshold.  The frame's mean gradient times a scale, or the gradient
- *      only a given share of pixels exceed (a refinement budget), clamped to
+ *      display-encoded colour (clamped to [0,1] and raised to 1/gamma) as
+ *      POV-Ray measures them: |dr| + |dg| + |db| (+ |dt| with transmit).
+ *   3. Threshold.  The frame's mean gradient times a scale, clamped to
  *      [floor, cap] (cap wins if floor > cap); a fixed user value; or the
  *      previous frame's mean, clamped the same way.
  *   4. Refinement.  Pixels whose largest gradient exceeds the threshold get
@@ -92,8 +92,8 @@
  * to FLIPAA_SAMPLE_BYTES (32) bytes:
  *      FLIPTRI   1.25 samples/pixel -> 40 bytes per pixel
  *      FLIPQUAD  2.00 samples/pixel -> 64 bytes per pixel
- * (plus one line of samples along the window's right and bottom edge);
- * decisions are not stored, each tile call recomputes them.
+ * (plus one line of samples along the window's right and bottom edge).
+ * Decisions are not stored: each tile call recomputes those it needs.
  * flipaa_frame_bytes() returns the exact figure.  Every tile call also
  * allocates per-call scratch of about 22 bytes per pixel of the tile (the
  * staged output among it) plus about 150 bytes per column, freed before it
@@ -107,6 +107,15 @@
  * into an English message.  Arguments are validated by flipaa_frame_create
  * and at the entry of each tile call; the per-sample hot path does not
  * check.  The values of flipaa_status are pinned and will not change.
+ *
+ * ---------------------------------------------------------------------------
+ * Experimental API
+ * ---------------------------------------------------------------------------
+ * The pattern helpers at the end of this header are for tests and tools;
+ * their names and semantics may change in any release.  They are declared
+ * only when FLIPAA_EXPERIMENTAL_API is defined before this header is
+ * included (zstd's ZSTD_STATIC_LINKING_ONLY idea), so a caller who uses
+ * them says so.
  */
 #ifndef FLIPAA_H
 #define FLIPAA_H
@@ -143,11 +152,15 @@ typedef enum flipaa_status {
 	FLIPAA_ERROR_NULL      = 1,  /* a required pointer argument is NULL */
 	FLIPAA_ERROR_SIZE      = 2,  /* width/height outside 1..FLIPAA_MAX_DIM */
 	FLIPAA_ERROR_RECT      = 3,  /* window/tile empty or outside the image */
-	FLIPAA_ERROR_PRESET    = 4,  /* unknown preset */
-	FLIPAA_ERROR_THRESHOLD = 5,  /* threshold, scale or floor NaN, <0 or too big */
+	FLIPAA_ERROR_PRESET    = 4,  /* unknown preset (value or name) */
+	FLIPAA_ERROR_THRESHOLD = 5,  /* threshold_scale, escalate_scale, threshold_floor,
+	                                threshold_cap, threshold_fixed or primary_weight
+	                                of flipaa_config, or the mean given to
+	                                flipaa_frame_set_previous_mean, NaN or out of
+	                                its range */
 	FLIPAA_ERROR_GAMMA     = 6,  /* gamma not in [0.1, 10] */
 	FLIPAA_ERROR_JITTER    = 7,  /* jitter not in [0, 1] */
-	FLIPAA_ERROR_OPTION    = 8,  /* unknown enum value or flag bit */
+	FLIPAA_ERROR_OPTION    = 8,  /* unknown enum value, name or flag bit */
 	FLIPAA_ERROR_NOMEM     = 9,  /* an allocation failed */
 	FLIPAA_ERROR_STATE     = 10, /* call out of order for the threshold mode */
 	FLIPAA_ERROR_ABORTED   = 11, /* the trace callback returned nonzero */
@@ -173,44 +186,42 @@ typedef enum flipaa_refine {
 	FLIPAA_REFINE_NROOKS16 = 2    /* 16 N-rooks samples, four packets */
 } flipaa_refine;
 
+/** Gradients and thresholds are in gradient units: the sum of the encoded
+ *  channel differences of step 2, 0..3 (0..4 with transmit).
+ *  Threshold modes; names "frame", "previous", "fixed"
+ *  (flipaa_threshold_mode_name). */
 typedef enum flipaa_threshold_mode {
 	FLIPAA_THRESHOLD_FRAME    = 0, /* mean gradient of this frame (2 passes) */
 	FLIPAA_THRESHOLD_PREVIOUS = 1, /* mean gradient of the previous frame */
 	FLIPAA_THRESHOLD_FIXED    = 2  /* threshold_fixed */
 } flipaa_threshold_mode;
+#define FLIPAA_THRESHOLD_MODE_COUNT 3
 
-/** How a gradient between two encoded colours a, b is measured.  Encoded
- *  channels are in [0,1]; so are the metrics except SUM (0..3, or 0..4 with
- *  transmit), which is POV-Ray's own |dr|+|dg|+|db|+|dt|. */
-typedef enum flipaa_metric {
-	FLIPAA_METRIC_SUM  = 0,  /* |dr|+|dg|+|db| (+|dt|) as stock POV-Ray */
-	FLIPAA_METRIC_MAX  = 1,  /* max(|dr|,|dg|,|db|(,|dt|)) */
-	FLIPAA_METRIC_LUMA = 2   /* |0.2126 dr + 0.7152 dg + 0.0722 db| (+|dt|) */
-} flipaa_metric;
-
-/** Option bits of flipaa_config.flags. */
+/** Option bits of flipaa_config.flags (0x2 was a detection flag that
+ *  measured no better; it is not reused). */
 #define FLIPAA_FLAG_BLOCK2X2  0x1u /* refine all of an aligned 2x2 pixel block
                                       when any of its pixels exceeds */
-#define FLIPAA_FLAG_NEIGHBOUR 0x2u /* also compare each pixel's primary
-                                      samples with the nearest unshared
-                                      samples of its 4 neighbours */
 #define FLIPAA_FLAG_QUADRANTS 0x4u /* escalate per pixel quadrant: only the
                                       quadrants that a differing pair of
                                       nearby samples crosses get their share
                                       of the escalation pattern, and a refined
                                       pixel is the mean of its quadrants'
                                       means (a stratified box filter) */
-#define FLIPAA_FLAGS_ALL      0x7u
+#define FLIPAA_FLAGS_ALL      0x5u
 
+/** Instruction sets of the kernels; names "auto", "scalar", "sse2",
+ *  "sse41" (flipaa_isa_name). */
 typedef enum flipaa_isa {
-	FLIPAA_ISA_AUTO   = 0, /* widest available; env FLIPAA_ISA=scalar|sse2|sse41 overrides */
+	FLIPAA_ISA_AUTO   = 0, /* widest available; env FLIPAA_ISA=<name> overrides */
 	FLIPAA_ISA_SCALAR = 1,
 	FLIPAA_ISA_SSE2   = 2,
 	FLIPAA_ISA_SSE41  = 3
 } flipaa_isa;
+#define FLIPAA_ISA_COUNT 4
 
-/** Named presets.  The PAPER_* ones follow the paper as written; the
- *  others are this project's tuned settings (see README). */
+/** Named presets, names "paper-tri", "paper-quad", "fast", "high"
+ *  (flipaa_preset_name).  The PAPER_* ones follow the paper as written;
+ *  the others are this project's tuned settings (see README). */
 typedef enum flipaa_preset {
 	FLIPAA_PRESET_PAPER_TRI  = 0, /* FLIPTRI + RGSS-4, frame mean x1 */
 	FLIPAA_PRESET_PAPER_QUAD = 1, /* FLIPQUAD + N-rooks-16, frame mean x1 */
@@ -236,17 +247,12 @@ typedef struct flipaa_config {
 	double threshold_scale;        /* FRAME/PREVIOUS: threshold = scale x mean,
 	                                  0 < scale <= 1000 */
 	double threshold_floor;        /* FRAME/PREVIOUS: never below this,
-	                                  metric units, 0 <= floor <= 4 */
-	double threshold_cap;          /* FRAME/PREVIOUS: never above this, metric
+	                                  gradient units, 0 <= floor <= 4 */
+	double threshold_cap;          /* FRAME/PREVIOUS: never above this, gradient
 	                                  units, 0..4: a gradient above the cap is
 	                                  always refined (POV-Ray's +A maps here) */
 	double threshold_fixed;        /* FIXED: the threshold; PREVIOUS: used
 	                                  for the first frame; 0..4 */
-	double refine_budget;          /* FRAME: if > 0, replaces scale x mean by
-	                                  the gradient that only this share of
-	                                  the window's pixels exceed (a quantile,
-	                                  exact), then clamped to [floor, cap];
-	                                  0 = off, else (0, 1] */
 	double primary_weight;         /* weight of each primary sample in a
 	                                  refined pixel, relative to 1 for each
 	                                  refinement sample, 0..1 (1 = the paper's
@@ -257,7 +263,6 @@ typedef struct flipaa_config {
 	double escalate_scale;         /* escalate when a refined pixel's sample
 	                                  range exceeds escalate_scale x threshold;
 	                                  0 < escalate_scale <= 1000 */
-	flipaa_metric metric;
 	int use_transmit;              /* nonzero: transmit takes part (POV-Ray +UA) */
 	double gamma;                  /* encoding exponent for detection, like
 	                                  POV-Ray's Antialias_Gamma; 0.1..10 */
@@ -271,10 +276,18 @@ typedef struct flipaa_config {
  *  FLIPAA_ERROR_PRESET. */
 flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset);
 
-/** Preset by name ("paper-tri", "paper-quad", "fast", "high").
- *  @return FLIPAA_OK or FLIPAA_ERROR_PRESET. */
-flipaa_status flipaa_preset_from_name(const char *name, flipaa_preset *preset);
-const char *flipaa_preset_name(flipaa_preset preset); /* NULL if unknown */
+/* Names.  Each *_name function returns the name of a value (NULL if the
+ * value is unknown), and walking the values 0 .. *_COUNT - 1 lists every
+ * valid name (for error messages and usage texts).  Each *_from_name sets
+ * *out and returns FLIPAA_OK, or FLIPAA_ERROR_NULL, or for a name that is
+ * not one of them (exact, case-sensitive match) FLIPAA_ERROR_PRESET
+ * (presets) or FLIPAA_ERROR_OPTION (modes, ISAs). */
+const char *flipaa_preset_name(flipaa_preset preset);
+flipaa_status flipaa_preset_from_name(const char *name, flipaa_preset *out);
+const char *flipaa_threshold_mode_name(flipaa_threshold_mode mode);
+flipaa_status flipaa_threshold_mode_from_name(const char *name, flipaa_threshold_mode *out);
+const char *flipaa_isa_name(flipaa_isa isa);
+flipaa_status flipaa_isa_from_name(const char *name, flipaa_isa *out);
 
 /** Check a configuration without creating a frame.  @return the status
  *  flipaa_frame_create would give for it. */
@@ -343,7 +356,8 @@ flipaa_status flipaa_frame_create(const flipaa_config *cfg, int width, int heigh
 /** Free a frame (NULL is accepted). */
 void flipaa_frame_destroy(flipaa_frame *frame);
 
-/** Bytes the frame holds (frame store + decisions + bookkeeping). */
+/** Bytes the frame holds (frame store + bookkeeping; the per-call scratch
+ *  of tile calls is not included, see "Memory"). */
 size_t flipaa_frame_bytes(const flipaa_frame *frame);
 
 /** The ISA the frame's kernels run on (never FLIPAA_ISA_AUTO). */
@@ -373,7 +387,7 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
                                  uint8_t *counts, size_t counts_stride,
                                  flipaa_stats *stats);
 
-/** The threshold the frame's decisions use, in metric units.  @return
+/** The threshold the frame's decisions use, in gradient units.  @return
  *  FLIPAA_ERROR_STATE in FRAME mode before flipaa_frame_finish_presample. */
 flipaa_status flipaa_frame_threshold(const flipaa_frame *frame, double *threshold);
 
@@ -382,35 +396,14 @@ flipaa_status flipaa_frame_threshold(const flipaa_frame *frame, double *threshol
 flipaa_status flipaa_frame_set_previous_mean(flipaa_frame *frame, double mean);
 
 /** Mean pair-wise gradient over every pixel resolved or presampled so far,
- *  in metric units; bit-identical for any tiling and thread count.
+ *  in gradient units; bit-identical for any tiling and thread count.
  *  @return FLIPAA_ERROR_STATE if no pixel has been measured yet. */
 flipaa_status flipaa_frame_mean(const flipaa_frame *frame, double *mean);
 
 /* ------------------------------------------------------------------------- */
-/* Wider reconstruction (the paper's future work)                            */
+/* Patterns: experimental API (see "Experimental API")                       */
 /* ------------------------------------------------------------------------- */
-typedef enum flipaa_filter {
-	FLIPAA_FILTER_BOX    = 0, /* each pixel its own samples only (copy) */
-	FLIPAA_FILTER_TENT3  = 1, /* 3x3 separable tent of radius 1.5 px:
-	                             weights 1/5, 3/5, 1/5 per axis */
-	FLIPAA_FILTER_GAUSS3 = 2  /* 3x3 separable Gaussian, sigma 0.5 px:
-	                             weights 0.1065, 0.7870, 0.1065 per axis */
-} flipaa_filter;
-
-/** Filter a box-resolved image (5 floats per pixel, as flipaa_render_tile
- *  writes it) with a symmetric 3x3 kernel over whole pixels, clamping at
- *  the image border.  It needs every neighbour's final colour, so it runs
- *  after the last tile of a frame (a third pass); in and out must not
- *  overlap; strides are in floats (>= 5 * width).
- *  @return FLIPAA_OK, FLIPAA_ERROR_NULL, FLIPAA_ERROR_SIZE,
- *  FLIPAA_ERROR_STRIDE or FLIPAA_ERROR_OPTION (unknown filter). */
-flipaa_status flipaa_filter_image(flipaa_filter filter, int width, int height,
-                                  const float *in, size_t in_stride,
-                                  float *out, size_t out_stride);
-
-/* ------------------------------------------------------------------------- */
-/* Patterns (for tests, tools and documentation)                             */
-/* ------------------------------------------------------------------------- */
+#ifdef FLIPAA_EXPERIMENTAL_API
 /** The (u, v) points of a pixel's primary pattern, mirrored for its global
  *  parity.  @return the number of points (3 or 4); 0 for a bad primary or a
  *  pixel outside 0..FLIPAA_MAX_DIM-1. */
@@ -424,6 +417,7 @@ int flipaa_refine_points(flipaa_refine refine, int i, int j, double u[16], doubl
 /** Number of unique primary samples the pixels of `window` need; 0 for an
  *  empty window or one outside 0..FLIPAA_MAX_DIM. */
 uint64_t flipaa_unique_primary_samples(flipaa_primary primary, const flipaa_rect *window);
+#endif /* FLIPAA_EXPERIMENTAL_API */
 
 #ifdef __cplusplus
 }

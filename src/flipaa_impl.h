@@ -7,20 +7,17 @@
 #ifndef FLIPAA_IMPL_H
 #define FLIPAA_IMPL_H
 
+/* the library implements the experimental API too */
+#define FLIPAA_EXPERIMENTAL_API 1
 #include "flipaa.h"
 
 #include <stdatomic.h>
 #include <stddef.h>
 #include <stdint.h>
 
-/* Fixed-point scale of encoded channels: 0..1 becomes 0..FA_ENC_ONE. */
+/* Fixed-point scale of encoded channels: 0..1 becomes 0..FA_ENC_ONE, so a
+ * gradient of 1 (gradient units) is FA_ENC_ONE integer units. */
 #define FA_ENC_ONE 65535u
-
-/* LUMA metric weights in 1/256 (Rec. 709 0.2126, 0.7152, 0.0722). */
-#define FA_LUMA_R 54
-#define FA_LUMA_G 183
-#define FA_LUMA_B 19
-#define FA_LUMA_ONE 256
 
 /* One primary sample in a store (FLIPAA_SAMPLE_BYTES bytes). */
 typedef struct fa_sample {
@@ -75,24 +72,16 @@ int fa_refine_points(flipaa_refine refine, int i, int j, double *u, double *v, d
 /* Deterministic hash of a refinement sample, in [0, 1). */
 double fa_jitter_hash(int i, int j, int level, int s, int axis);
 
-/* The gradient between two encoded colours (r, g, b, t) in integer units:
- * the specification every kernel follows. */
-static inline uint32_t fa_metric_diff(flipaa_metric m, const uint16_t a[4], const uint16_t b[4])
+/* The gradient between two encoded colours (r, g, b, t) in integer units,
+ * |dr| + |dg| + |db| + |dt| (POV-Ray's own colour distance; t is 0 without
+ * transmit): the specification every kernel follows. */
+static inline uint32_t fa_gradient(const uint16_t a[4], const uint16_t b[4])
 {
-	int32_t d0 = (int32_t)a[0] - b[0], d1 = (int32_t)a[1] - b[1];
-	int32_t d2 = (int32_t)a[2] - b[2], d3 = (int32_t)a[3] - b[3];
-	uint32_t a0 = (uint32_t)(d0 < 0 ? -d0 : d0), a1 = (uint32_t)(d1 < 0 ? -d1 : d1);
-	uint32_t a2 = (uint32_t)(d2 < 0 ? -d2 : d2), a3 = (uint32_t)(d3 < 0 ? -d3 : d3);
-	if (m == FLIPAA_METRIC_SUM)
-		return a0 + a1 + a2 + a3;
-	if (m == FLIPAA_METRIC_MAX) {
-		uint32_t v = a0 > a1 ? a0 : a1;
-		v = v > a2 ? v : a2;
-		return v > a3 ? v : a3;
-	} else {
-		int32_t l = FA_LUMA_R * d0 + FA_LUMA_G * d1 + FA_LUMA_B * d2;
-		return (uint32_t)(l < 0 ? -l : l) + FA_LUMA_ONE * a3;
-	}
+	uint32_t g = 0;
+	int ch;
+	for (ch = 0; ch < 4; ch++)
+		g += (uint32_t)(a[ch] > b[ch] ? a[ch] - b[ch] : b[ch] - a[ch]);
+	return g;
 }
 
 /* ---- per-ISA kernels --------------------------------------------------- */
@@ -100,7 +89,6 @@ static inline uint32_t fa_metric_diff(flipaa_metric m, const uint16_t a[4], cons
  * of slot s of pixel p is e[(s * 4 + ch) * stride + p]. */
 typedef struct fa_grad_job {
 	int n, k, stride;
-	flipaa_metric metric;
 	const uint16_t *e;
 	uint32_t *gmax;   /* [n] largest pair-wise gradient */
 	uint32_t *gsum;   /* [n] sum of the pair-wise gradients */
@@ -189,13 +177,12 @@ struct flipaa_frame {
 	int width, height;
 	flipaa_rect win;
 	const fa_kernels *k;
-	double unit;              /* integer gradient units per metric unit */
 	float inv_gamma;
 
 	fa_store store;           /* FRAME mode only */
 	int presample_done;
 	int threshold_known;
-	double threshold;         /* metric units */
+	double threshold;         /* gradient units */
 	uint64_t refine_above;    /* integer units: refine when a gradient exceeds it */
 	uint64_t escalate_above;  /* integer units: escalate when a range or pair exceeds it */
 	const fa_refiner *refiner;/* chosen once from cfg; NULL when cfg.refine is NONE */
@@ -276,8 +263,6 @@ void fa_scratch_free(const flipaa_config *cfg, fa_scratch *sc);
 
 /* Gradients of the pixels (x0 .. x0 + rb->n - 1, j) from store st. */
 void fa_row_gradients(const flipaa_frame *fr, const fa_store *st, int x0, int j, fa_rowbuf *rb);
-/* FLIPAA_FLAG_NEIGHBOUR's gradient of pixel (i, j). */
-uint32_t fa_neighbour_gradient(const flipaa_frame *fr, const fa_store *st, int i, int j);
 /* The decisions of the pixels of rect `decide` into sc->decision (row-major,
  * rect width per row), from the samples of st.  If mean_of is not NULL, the
  * gradient sums of its pixels are added to *gsum and their pair count to

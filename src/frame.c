@@ -45,7 +45,7 @@ static double clamp_threshold(const flipaa_frame *f, double t)
 	return t;
 }
 
-/* Fix the threshold (metric units) and its integer forms.  The integer
+/* Fix the threshold (gradient units) and its integer forms.  The integer
  * threshold is rounded to the nearest unit: a gradient exactly equal to the
  * threshold is not refined ("exceeds" is strict). */
 static void set_threshold(flipaa_frame *f, double t)
@@ -54,8 +54,8 @@ static void set_threshold(flipaa_frame *f, double t)
 	if (escalate > 4.0)
 		escalate = 4.0;
 	f->threshold = t;
-	f->refine_above = (uint64_t)floor(t * f->unit + 0.5);
-	f->escalate_above = (uint64_t)floor(escalate * f->unit + 0.5);
+	f->refine_above = (uint64_t)floor(t * FA_ENC_ONE + 0.5);
+	f->escalate_above = (uint64_t)floor(escalate * FA_ENC_ONE + 0.5);
 	f->threshold_known = 1;
 }
 
@@ -90,7 +90,6 @@ flipaa_status flipaa_frame_create(const flipaa_config *cfg, int width, int heigh
 	f->height = height;
 	f->win = window ? *window : whole;
 	f->k = k;
-	f->unit = cfg->metric == FLIPAA_METRIC_LUMA ? (double)FA_ENC_ONE * FA_LUMA_ONE : (double)FA_ENC_ONE;
 	f->inv_gamma = (float)(1.0 / cfg->gamma);
 	atomic_init(&f->grad_sum, 0);
 	atomic_init(&f->grad_count, 0);
@@ -178,7 +177,7 @@ flipaa_status flipaa_frame_mean(const flipaa_frame *frame, double *mean)
 	count = atomic_load(&((flipaa_frame *)frame)->grad_count);
 	if (count == 0)
 		return FLIPAA_ERROR_STATE;
-	*mean = ((double)sum / (double)count) / frame->unit;
+	*mean = ((double)sum / (double)count) / FA_ENC_ONE;
 	return FLIPAA_OK;
 }
 
@@ -202,41 +201,13 @@ flipaa_status flipaa_presample(flipaa_frame *frame, const flipaa_rect *tile,
 	return st;
 }
 
-/* Budget histogram: FA_HIST_BINS bins of (gradient >> shift), the shift
- * chosen so the metric's largest gradient fits. */
-#define FA_HIST_BINS 65536u
-static int hist_shift(flipaa_metric m)
-{
-	return m == FLIPAA_METRIC_SUM ? 2 : (m == FLIPAA_METRIC_MAX ? 0 : 9);
-}
-
-/* refine_budget: the threshold that the budget's share of the window's
- * pixels exceed, from the histogram of their largest gradients. */
-static double budget_threshold(const flipaa_frame *frame, const uint64_t *hist, uint64_t pixels)
-{
-	/* walk down from the largest gradients until the budget is used up;
-	 * the bin that crosses it is refined whole (ties cannot be split
-	 * without looking at positions, and leaving a crowded top bin
-	 * unrefined would refine nothing on a frame of hard edges) */
-	uint64_t allowed = (uint64_t)floor(frame->cfg.refine_budget * (double)pixels);
-	uint64_t above = 0;
-	int64_t b = FA_HIST_BINS - 1;
-	while (b > 0 && above < allowed) {
-		above += hist[b];
-		b--;
-	}
-	/* refine the pixels above bin b */
-	return (double)((((uint64_t)b + 1) << hist_shift(frame->cfg.metric)) - 1) / frame->unit;
-}
-
 flipaa_status flipaa_frame_finish_presample(flipaa_frame *frame)
 {
 	fa_scratch_size size;
 	fa_scratch sc;
 	fa_rowbuf *rb = &sc.rb;
-	uint64_t *hist = NULL;
-	uint64_t sum = 0, count = 0, pixels = 0;
-	int j, p, pairs, shift;
+	uint64_t sum = 0, count = 0;
+	int j, p, pairs;
 	double mean;
 	flipaa_status status;
 	if (!frame)
@@ -248,16 +219,7 @@ flipaa_status flipaa_frame_finish_presample(flipaa_frame *frame)
 	status = fa_scratch_alloc(&frame->cfg, &size, &sc);
 	if (status != FLIPAA_OK)
 		return status;
-	if (frame->cfg.refine_budget > 0.0) {
-		hist = (uint64_t *)fa_alloc(&frame->cfg, FA_HIST_BINS * sizeof(uint64_t));
-		if (!hist) {
-			fa_scratch_free(&frame->cfg, &sc);
-			return FLIPAA_ERROR_NOMEM;
-		}
-		memset(hist, 0, FA_HIST_BINS * sizeof(uint64_t));
-	}
 	pairs = fa_primary_pairs(frame->cfg.primary);
-	shift = hist_shift(frame->cfg.metric);
 	/* exact integer sum: the same bits for any tiling or thread count */
 	for (j = frame->win.y0; j < frame->win.y1; j++) {
 		fa_row_gradients(frame, &frame->store, frame->win.x0, j, rb);
@@ -266,29 +228,13 @@ flipaa_status flipaa_frame_finish_presample(flipaa_frame *frame)
 				continue;
 			sum += rb->gsum[p];
 			count += (uint64_t)pairs;
-			if (hist) {
-				uint32_t g = rb->gmax[p];
-				if (frame->cfg.flags & FLIPAA_FLAG_NEIGHBOUR) {
-					uint32_t gn = fa_neighbour_gradient(frame, &frame->store, frame->win.x0 + p, j);
-					g = gn > g ? gn : g;
-				}
-				g >>= shift;
-				hist[g < FA_HIST_BINS ? g : FA_HIST_BINS - 1]++;
-				pixels++;
-			}
 		}
 	}
 	fa_scratch_free(&frame->cfg, &sc);
 	atomic_store(&frame->grad_sum, sum);
 	atomic_store(&frame->grad_count, count);
-	mean = count ? ((double)sum / (double)count) / frame->unit : 0.0;
-	if (hist) {
-		double t = budget_threshold(frame, hist, pixels);
-		fa_free(&frame->cfg, hist);
-		set_threshold(frame, clamp_threshold(frame, t));
-	} else {
-		set_threshold(frame, clamp_threshold(frame, frame->cfg.threshold_scale * mean));
-	}
+	mean = count ? ((double)sum / (double)count) / FA_ENC_ONE : 0.0;
+	set_threshold(frame, clamp_threshold(frame, frame->cfg.threshold_scale * mean));
 	frame->presample_done = 1;
 	return FLIPAA_OK;
 }

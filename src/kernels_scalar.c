@@ -7,7 +7,7 @@
  * SPDX-License-Identifier: AGPL-3.0-or-later
  *
  * The SSE twins must give the same bits as these loops, which they can
- * because gradients are exact integer arithmetic (fa_metric_diff in
+ * because gradients are exact integer arithmetic (fa_gradient in
  * flipaa_impl.h defines one gradient) and the resolve adds floats in
  * exactly the order written here (the library is built with
  * -ffp-contract=off, so no FMA contraction changes it).  Every other stage
@@ -28,7 +28,7 @@ void fa_gradients_scalar(const fa_grad_job *job)
 				e[a][ch] = job->e[(size_t)(a * 4 + ch) * st + p];
 		for (a = 0; a < k; a++) {
 			for (b = a + 1; b < k; b++) {
-				uint32_t g = fa_metric_diff(job->metric, e[a], e[b]);
+				uint32_t g = fa_gradient(e[a], e[b]);
 				gsum += g;
 				if (g > gmax)
 					gmax = g;

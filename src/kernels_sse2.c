@@ -6,9 +6,8 @@
  *
  * Compiled with -msse2 only.  Gradients work on 8 pixels at a time in
  * 16-bit lanes (|a-b| of unsigned values is exact with saturating
- * subtraction) and are widened to 32 bits before they are summed.  The LUMA
- * weighting runs in float, where every product and partial sum is an integer
- * below 2^24 and therefore exact.  The resolve adds in the scalar order.
+ * subtraction) and are widened to 32 bits before they are summed.  The
+ * resolve adds in the scalar order.
  */
 #include "flipaa_impl.h"
 
@@ -23,16 +22,6 @@ static inline __m128i absdiff_epu16(__m128i a, __m128i b)
 	return _mm_or_si128(_mm_subs_epu16(a, b), _mm_subs_epu16(b, a));
 }
 
-static inline __m128i max_epu16(__m128i a, __m128i b)
-{
-#ifdef FA_HAVE_SSE41
-	return _mm_max_epu16(a, b);
-#else
-	const __m128i bias = _mm_set1_epi16((short)0x8000);
-	return _mm_xor_si128(_mm_max_epi16(_mm_xor_si128(a, bias), _mm_xor_si128(b, bias)), bias);
-#endif
-}
-
 static inline __m128i max_epu32(__m128i a, __m128i b)
 {
 #ifdef FA_HAVE_SSE41
@@ -42,27 +31,6 @@ static inline __m128i max_epu32(__m128i a, __m128i b)
 	__m128i gt = _mm_cmpgt_epi32(_mm_xor_si128(a, bias), _mm_xor_si128(b, bias));
 	return _mm_or_si128(_mm_and_si128(gt, a), _mm_andnot_si128(gt, b));
 #endif
-}
-
-/* 32-bit |luma(a - b)| + 256 |dt| for 4 pixels (lanes of 32-bit ints) */
-static inline __m128i luma4(__m128i ar, __m128i ag, __m128i ab, __m128i br, __m128i bg, __m128i bb, __m128i dt)
-{
-#ifdef FA_HAVE_SSE41
-	__m128i l = _mm_add_epi32(_mm_add_epi32(
-		_mm_mullo_epi32(_mm_sub_epi32(ar, br), _mm_set1_epi32(FA_LUMA_R)),
-		_mm_mullo_epi32(_mm_sub_epi32(ag, bg), _mm_set1_epi32(FA_LUMA_G))),
-		_mm_mullo_epi32(_mm_sub_epi32(ab, bb), _mm_set1_epi32(FA_LUMA_B)));
-	l = _mm_abs_epi32(l);
-#else
-	__m128 lf = _mm_add_ps(_mm_add_ps(
-		_mm_mul_ps(_mm_cvtepi32_ps(_mm_sub_epi32(ar, br)), _mm_set1_ps((float)FA_LUMA_R)),
-		_mm_mul_ps(_mm_cvtepi32_ps(_mm_sub_epi32(ag, bg)), _mm_set1_ps((float)FA_LUMA_G))),
-		_mm_mul_ps(_mm_cvtepi32_ps(_mm_sub_epi32(ab, bb)), _mm_set1_ps((float)FA_LUMA_B)));
-	__m128i l = _mm_cvtps_epi32(lf);
-	__m128i m = _mm_srai_epi32(l, 31);
-	l = _mm_sub_epi32(_mm_xor_si128(l, m), m);
-#endif
-	return _mm_add_epi32(l, _mm_slli_epi32(dt, 8));
 }
 
 void FA_SSE_SUFFIX(fa_gradients)(const fa_grad_job *job)
@@ -85,28 +53,12 @@ void FA_SSE_SUFFIX(fa_gradients)(const fa_grad_job *job)
 				__m128i b1 = _mm_loadu_si128((const __m128i *)(const void *)(eb + st));
 				__m128i b2 = _mm_loadu_si128((const __m128i *)(const void *)(eb + 2 * st));
 				__m128i b3 = _mm_loadu_si128((const __m128i *)(const void *)(eb + 3 * st));
-				__m128i d3 = absdiff_epu16(a3, b3);
-				__m128i glo, ghi;
-				if (job->metric == FLIPAA_METRIC_SUM) {
-					__m128i d0 = absdiff_epu16(a0, b0), d1 = absdiff_epu16(a1, b1);
-					__m128i d2 = absdiff_epu16(a2, b2);
-					glo = _mm_add_epi32(_mm_add_epi32(_mm_unpacklo_epi16(d0, zero), _mm_unpacklo_epi16(d1, zero)),
-					                    _mm_add_epi32(_mm_unpacklo_epi16(d2, zero), _mm_unpacklo_epi16(d3, zero)));
-					ghi = _mm_add_epi32(_mm_add_epi32(_mm_unpackhi_epi16(d0, zero), _mm_unpackhi_epi16(d1, zero)),
-					                    _mm_add_epi32(_mm_unpackhi_epi16(d2, zero), _mm_unpackhi_epi16(d3, zero)));
-				} else if (job->metric == FLIPAA_METRIC_MAX) {
-					__m128i m = max_epu16(max_epu16(absdiff_epu16(a0, b0), absdiff_epu16(a1, b1)),
-					                      max_epu16(absdiff_epu16(a2, b2), d3));
-					glo = _mm_unpacklo_epi16(m, zero);
-					ghi = _mm_unpackhi_epi16(m, zero);
-				} else {
-					glo = luma4(_mm_unpacklo_epi16(a0, zero), _mm_unpacklo_epi16(a1, zero), _mm_unpacklo_epi16(a2, zero),
-					            _mm_unpacklo_epi16(b0, zero), _mm_unpacklo_epi16(b1, zero), _mm_unpacklo_epi16(b2, zero),
-					            _mm_unpacklo_epi16(d3, zero));
-					ghi = luma4(_mm_unpackhi_epi16(a0, zero), _mm_unpackhi_epi16(a1, zero), _mm_unpackhi_epi16(a2, zero),
-					            _mm_unpackhi_epi16(b0, zero), _mm_unpackhi_epi16(b1, zero), _mm_unpackhi_epi16(b2, zero),
-					            _mm_unpackhi_epi16(d3, zero));
-				}
+				__m128i d0 = absdiff_epu16(a0, b0), d1 = absdiff_epu16(a1, b1);
+				__m128i d2 = absdiff_epu16(a2, b2), d3 = absdiff_epu16(a3, b3);
+				__m128i glo = _mm_add_epi32(_mm_add_epi32(_mm_unpacklo_epi16(d0, zero), _mm_unpacklo_epi16(d1, zero)),
+				                            _mm_add_epi32(_mm_unpacklo_epi16(d2, zero), _mm_unpacklo_epi16(d3, zero)));
+				__m128i ghi = _mm_add_epi32(_mm_add_epi32(_mm_unpackhi_epi16(d0, zero), _mm_unpackhi_epi16(d1, zero)),
+				                            _mm_add_epi32(_mm_unpackhi_epi16(d2, zero), _mm_unpackhi_epi16(d3, zero)));
 				gsum_lo = _mm_add_epi32(gsum_lo, glo);
 				gsum_hi = _mm_add_epi32(gsum_hi, ghi);
 				gmax_lo = max_epu32(gmax_lo, glo);

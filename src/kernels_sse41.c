@@ -4,8 +4,8 @@
  * Copyright (C) 2026 the flipaa authors.
  * SPDX-License-Identifier: AGPL-3.0-or-later
  *
- * The same code as kernels_sse2.c with SSE4.1's unsigned max and 32-bit
- * multiply in place of the SSE2 emulations; compiled with -msse4.1 only.
+ * The same code as kernels_sse2.c with SSE4.1's unsigned 32-bit max in
+ * place of the SSE2 emulation; compiled with -msse4.1 only.
  */
 #include <smmintrin.h>
 

@@ -96,23 +96,6 @@ static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, in
 	return FLIPAA_OK;
 }
 
-/* The sample range of a refined pixel in integer metric units: the metric
- * applied to (hi - lo) per channel. */
-static uint32_t range_metric(flipaa_metric m, const uint16_t lo[4], const uint16_t hi[4])
-{
-	uint16_t z[4] = { 0, 0, 0, 0 }, d[4];
-	int ch;
-	for (ch = 0; ch < 4; ch++)
-		d[ch] = (uint16_t)(hi[ch] - lo[ch]);
-	if (m == FLIPAA_METRIC_LUMA) {
-		/* luma range is not the luma of the channel ranges; bound it by
-		 * the channel ranges with the luma weights (never below the
-		 * true range, so escalation errs towards more samples) */
-		return (uint32_t)(FA_LUMA_R * d[0] + FA_LUMA_G * d[1] + FA_LUMA_B * d[2]) + FA_LUMA_ONE * d[3];
-	}
-	return fa_metric_diff(m, d, z);
-}
-
 static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr,
                                   const fa_pixel *px, fa_refined *out)
 {
@@ -129,8 +112,10 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr,
 	st = whole_level(fr, tr, px->i, px->j, cfg->refine, 1, first, &w);
 	if (st != FLIPAA_OK)
 		return st;
+	/* escalate when the range of the samples so far (the gradient between
+	 * their per-channel lows and highs) exceeds the escalation threshold */
 	if (cfg->escalate != FLIPAA_REFINE_NONE && w.have_range &&
-	    (uint64_t)range_metric(cfg->metric, w.lo, w.hi) > fr->escalate_above) {
+	    (uint64_t)fa_gradient(w.lo, w.hi) > fr->escalate_above) {
 		st = whole_level(fr, tr, px->i, px->j, cfg->escalate, 2, second, &w);
 		if (st != FLIPAA_OK)
 			return st;
@@ -179,7 +164,7 @@ static unsigned quadrants_to_escalate(const flipaa_frame *fr, const fa_qlayout *
 		const fa_sample *a = all[lay->pair[p].a], *b = all[lay->pair[p].b];
 		if (a->bad || b->bad || (esc | lay->pair[p].mask) == esc)
 			continue;
-		if ((uint64_t)fa_metric_diff(fr->cfg.metric, a->e, b->e) > fr->escalate_above)
+		if ((uint64_t)fa_gradient(a->e, b->e) > fr->escalate_above)
 			esc |= lay->pair[p].mask;
 	}
 	/* three flagged quadrants escalate the whole pixel: a lone unflagged

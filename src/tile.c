@@ -13,19 +13,18 @@
 /* The pixels a tile call reads beyond its own. */
 typedef struct fa_tile_plan {
 	flipaa_rect tile;
-	flipaa_rect decide;    /* pixels whose decisions the tile needs */
-	flipaa_rect sampled;   /* pixels whose primary samples it needs */
+	flipaa_rect decide;    /* pixels whose decisions (and so whose primary
+	                          samples) the tile needs */
 	int one_pass;          /* FIXED/PREVIOUS: the call traces its own primaries */
 } fa_tile_plan;
 
-/* Decisions per aligned 2x2 block need the block mates' gradients;
- * NEIGHBOUR needs the next samples along each edge line.  One-pass modes
- * look beyond the window (the image is the bound), so a partial render
- * decides exactly like the full one; frame mode only has the window's
- * samples. */
+/* Decisions per aligned 2x2 block need the block mates' gradients.
+ * One-pass modes look beyond the window (the image is the bound), so a
+ * partial render decides exactly like the full one; frame mode only has the
+ * window's samples. */
 static void plan_tile(const flipaa_frame *fr, const flipaa_rect *tile, fa_tile_plan *pl)
 {
-	flipaa_rect bound = fr->win, dec = *tile, need;
+	flipaa_rect bound = fr->win, dec = *tile;
 	pl->tile = *tile;
 	pl->one_pass = fr->cfg.threshold_mode != FLIPAA_THRESHOLD_FRAME;
 	if (pl->one_pass) {
@@ -37,15 +36,7 @@ static void plan_tile(const flipaa_frame *fr, const flipaa_rect *tile, fa_tile_p
 		dec.x1 = fa_imin((dec.x1 + 1) & ~1, bound.x1);
 		dec.y1 = fa_imin((dec.y1 + 1) & ~1, bound.y1);
 	}
-	need = dec;
-	if (fr->cfg.flags & FLIPAA_FLAG_NEIGHBOUR) {
-		need.x0 = fa_imax(need.x0 - 1, bound.x0);
-		need.y0 = fa_imax(need.y0 - 1, bound.y0);
-		need.x1 = fa_imin(need.x1 + 1, bound.x1);
-		need.y1 = fa_imin(need.y1 + 1, bound.y1);
-	}
 	pl->decide = dec;
-	pl->sampled = need;
 }
 
 /* Pixel (x, j), column p of a tile tw wide: its primary samples into px,
@@ -176,7 +167,7 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 
 	memset(&own_store, 0, sizeof own_store);
 	if (pl.one_pass)
-		fa_store_ranges(cfg->primary, &pl.sampled, &own_store);
+		fa_store_ranges(cfg->primary, &pl.decide, &own_store);
 	memset(&size, 0, sizeof size);
 	size.row = (size_t)(pl.decide.x1 - pl.decide.x0);
 	size.decide = size.row * (size_t)(pl.decide.y1 - pl.decide.y0);

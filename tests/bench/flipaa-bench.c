@@ -174,7 +174,7 @@ static void kernel_only(const kernel_set *ks, int k, int runs, double *grad_mps,
 		rsum[i] = (i % 5 == 0) ? 1.5f : 0.0f;
 	for (i = 0; i < N; i++)
 		rsum[5 * N + i] = (float)(k + (i % 3 == 0 ? 4 : 0));
-	gj.n = N; gj.k = k; gj.stride = N; gj.metric = FLIPAA_METRIC_SUM; gj.e = e; gj.gmax = gmax; gj.gsum = gsum;
+	gj.n = N; gj.k = k; gj.stride = N; gj.e = e; gj.gmax = gmax; gj.gsum = gsum;
 	rj.n = N; rj.k = k; rj.stride = N; rj.c = c; rj.rsum = rsum; rj.count = rsum + 5 * N; rj.out = out;
 	rj.out_pixel_stride = 5;
 	if (runs > 32)

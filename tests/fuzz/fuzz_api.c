@@ -123,7 +123,7 @@ static void fa_random_config(fz_in *in, flipaa_config *cfg)
 	cfg->primary = (flipaa_primary)fz_enum(in, 2, cfg->primary);
 	cfg->refine = (flipaa_refine)fz_enum(in, 3, cfg->refine);
 	cfg->escalate = (flipaa_refine)fz_enum(in, 3, cfg->escalate);
-	cfg->metric = (flipaa_metric)fz_enum(in, 3, cfg->metric);
+	(void)fz_enum(in, 3, 0); /* was the gradient metric: keeps the corpus's byte layout */
 	cfg->isa = (flipaa_isa)fz_enum(in, 4, cfg->isa);
 	cfg->threshold_scale = fz_param(in, cfg->threshold_scale);
 	cfg->threshold_fixed = fz_param(in, cfg->threshold_fixed);
@@ -445,43 +445,38 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 				FZ_CHECK(u[q] > 0.0 && u[q] < 1.0 && v[q] > 0.0 && v[q] < 1.0);
 			break;
 		}
-		case 17: { /* filter_image with any sizes, strides and filters */
-			int w = fz_u8(&in) < 240 ? fz_u8(&in) % 12 : fa_int(&in);
-			int h = fz_u8(&in) < 240 ? fz_u8(&in) % 12 : fa_int(&in);
-			int filt = fz_enum(&in, 3, fz_u8(&in) % 3);
-			int wc, hc;
-			if (w > 12 && w <= FLIPAA_MAX_DIM) w = 12; /* our buffers hold 12x12 */
-			if (h > 12 && h <= FLIPAA_MAX_DIM) h = 12;
-			wc = w > 0 && w <= 12 ? w : 1;
-			hc = h > 0 && h <= 12 ? h : 1;
-			size_t is = (size_t)wc * 5 + fz_u8(&in) % 3 - 1, os = (size_t)wc * 5 + fz_u8(&in) % 3 - 1;
-			float *src = (float *)calloc((size_t)hc * (is + 1) + 1, sizeof(float));
-			float *dst = (float *)calloc((size_t)hc * (os + 1) + 1, sizeof(float));
-			unsigned mask = 0;
-			int nin = (arg & 0x30) == 0x30, nout = (arg & 0xc0) == 0xc0;
-			FZ_CHECK(src && dst);
-			for (q = 0; q < hc * (int)is; q++)
-				src[q] = (float)(q % 7) / 7.0f;
-			s = flipaa_filter_image((flipaa_filter)filt, w, h, nin ? NULL : src, is, nout ? NULL : dst, os);
-			if (nin || nout) {
-				mask = BIT(FLIPAA_ERROR_NULL);
+		case 17: { /* threshold mode and ISA names (case 10 does presets) */
+			char name[16];
+			int isa = (arg & 0x08) != 0, count = isa ? FLIPAA_ISA_COUNT : FLIPAA_THRESHOLD_MODE_COUNT;
+			int len = fz_u8(&in) % 12, c, nulls = (arg & 0x40) && (arg & 0xa0);
+			flipaa_threshold_mode m = (flipaa_threshold_mode)99;
+			flipaa_isa a = (flipaa_isa)99;
+			int got;
+			for (c = 0; c < len; c++)
+				name[c] = (char)fz_u8(&in);
+			name[len] = 0;
+			if (arg & 0x10)
+				strcpy(name, isa ? flipaa_isa_name((flipaa_isa)(fz_u8(&in) % count))
+				                 : flipaa_threshold_mode_name((flipaa_threshold_mode)(fz_u8(&in) % count)));
+			if (isa)
+				s = flipaa_isa_from_name((arg & 0x20) && (arg & 0x40) ? NULL : name,
+				                         (arg & 0x80) && (arg & 0x40) ? NULL : &a);
+			else
+				s = flipaa_threshold_mode_from_name((arg & 0x20) && (arg & 0x40) ? NULL : name,
+				                                    (arg & 0x80) && (arg & 0x40) ? NULL : &m);
+			got = isa ? (int)a : (int)m;
+			if (nulls) {
+				FZ_CHECK_STATUS(s, FLIPAA_ERROR_NULL);
+			} else if (s == FLIPAA_OK) {
+				FZ_CHECK(got >= 0 && got < count);
+				FZ_CHECK(strcmp(isa ? flipaa_isa_name(a) : flipaa_threshold_mode_name(m), name) == 0);
 			} else {
-				if (w < 1 || h < 1 || w > FLIPAA_MAX_DIM || h > FLIPAA_MAX_DIM)
-					mask |= BIT(FLIPAA_ERROR_SIZE);
-				else if (is < (size_t)w * 5 || os < (size_t)w * 5)
-					mask |= BIT(FLIPAA_ERROR_STRIDE);
-				if (filt < 0 || filt > 2)
-					mask |= BIT(FLIPAA_ERROR_OPTION);
+				FZ_CHECK_STATUS(s, FLIPAA_ERROR_OPTION);
+				FZ_CHECK(got == 99);
+				for (q = 0; q < count; q++)
+					FZ_CHECK(strcmp(isa ? flipaa_isa_name((flipaa_isa)q)
+					                    : flipaa_threshold_mode_name((flipaa_threshold_mode)q), name) != 0);
 			}
-			fa_expect(s, mask, 0, "flipaa_filter_image");
-			if (s == FLIPAA_OK)
-				for (q = 0; q < h; q++) {
-					int x;
-					for (x = 0; x < w * 5; x++)
-						FZ_CHECK(dst[(size_t)q * os + x] >= 0.0f && dst[(size_t)q * os + x] <= 1.0f);
-				}
-			free(src);
-			free(dst);
 			break;
 		}
 		}

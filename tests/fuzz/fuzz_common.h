@@ -13,6 +13,8 @@
 #ifndef FLIPAA_FUZZ_COMMON_H
 #define FLIPAA_FUZZ_COMMON_H
 
+/* the targets check the pattern helpers too */
+#define FLIPAA_EXPERIMENTAL_API 1
 #include "flipaa.h"
 
 #include <math.h>

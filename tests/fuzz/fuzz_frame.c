@@ -27,8 +27,6 @@
  *  - an aborted tile writes no output;
  *  - the image, counts, threshold and mean do not depend on the tiling,
  *    tile order or ISA (compared with one scalar whole-window tile);
- *  - flipaa_filter_image: BOX copies exactly, TENT3/GAUSS3 stay finite and in
- *    range;
  *  - every allocation is freed.
  */
 #include "fuzz_common.h"
@@ -398,11 +396,7 @@ static flipaa_status fz_render_frame(fz_run *r)
 		FZ_CHECK_STATUS(flipaa_presample(f, &r->ta[0], fz_trace, c, NULL), FLIPAA_ERROR_STATE);
 		FZ_CHECK_STATUS(flipaa_frame_threshold(f, &thr), FLIPAA_OK);
 		st = flipaa_frame_mean(f, &m);
-		if (cfg->refine_budget > 0.0) {
-			/* a quantile of the gradients, clamped */
-			FZ_CHECK(thr == fz_clamp_threshold(cfg, thr));
-			FZ_CHECK(thr >= 0.0 && thr <= 4.0);
-		} else if (st == FLIPAA_OK) {
+		if (st == FLIPAA_OK) {
 			FZ_CHECK(m >= 0.0 && m <= 4.0);
 			FZ_CHECK(thr == fz_clamp_threshold(cfg, cfg->threshold_scale * m));
 		} else {
@@ -569,7 +563,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	cfg.refine = (flipaa_refine)fz_enum(&in, 3, cfg.refine);
 	cfg.escalate = (flipaa_refine)fz_enum(&in, 3, cfg.escalate);
 	cfg.threshold_mode = (flipaa_threshold_mode)fz_enum(&in, 3, cfg.threshold_mode);
-	cfg.metric = (flipaa_metric)fz_enum(&in, 3, cfg.metric);
+	(void)fz_enum(&in, 3, 0); /* was the gradient metric: keeps the corpus's byte layout */
 	cfg.isa = (flipaa_isa)fz_enum(&in, 4, cfg.isa);
 	cfg.threshold_scale = fz_param(&in, cfg.threshold_scale);
 	cfg.threshold_floor = fz_param(&in, cfg.threshold_floor);
@@ -582,14 +576,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	if (b >= 128)
 		cfg.flags = b >= 250 ? fz_u32(&in) : (unsigned)(b & FLIPAA_FLAGS_ALL);
 	cfg.use_transmit = fz_u8(&in) & 1;
-	/* refine_budget comes from the last input byte (so older corpus files
-	 * keep their meaning): 0xf0..0xff choose one of 16 values */
-	if (size > 0 && data[size - 1] >= 0xf0) {
-		static const double budgets[16] = {
-			0.0, 1e-9, 0.001, 0.01, 0.05, 0.1, 0.25, 0.5, 0.75, 0.999, 1.0, 1.0000001, -0.01, 2.0, NAN, 0.3
-		};
-		cfg.refine_budget = budgets[data[size - 1] - 0xf0];
-	}
 	b = fz_u8(&in);
 	if (b >= 200) {
 		al.left = b == 255 ? -1 : fz_u8(&in) % 8;
@@ -728,30 +714,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		FZ_CHECK(!run.have_mean || run.mean == ref.mean);
 		if (cfg.threshold_mode == FLIPAA_THRESHOLD_FRAME)
 			FZ_CHECK(rctx->prim == ctx->prim);
-		/* the post-pass filters: BOX copies, the 3x3 ones stay finite and
-		 * inside the traced range */
-		{
-			int ww = win.x1 - win.x0, wh = win.y1 - win.y0, filt = fz_u8(&in) % 3;
-			float *fo = (float *)malloc((size_t)wh * run.ostride * sizeof(float));
-			FZ_CHECK(fo != NULL);
-			FZ_CHECK_STATUS(flipaa_filter_image((flipaa_filter)filt, ww, wh, run.out, run.ostride, fo, run.ostride),
-			                FLIPAA_OK);
-			for (y = 0; y < wh; y++)
-				for (x = 0; x < ww * 5; x++) {
-					float v = fo[(size_t)y * run.ostride + x];
-					if (filt == FLIPAA_FILTER_BOX)
-						FZ_CHECK(fz_same_float(v, run.out[(size_t)y * run.ostride + x]));
-					else if (!ctx->wild) {
-						float tol = 1e-5f * fmaxf(fabsf(ctx->lo[x % 5]), fabsf(ctx->hi[x % 5])) + 1e-37f; /* + denormal rounding */
-						if (!(isfinite(v) && v >= ctx->lo[x % 5] - tol && v <= ctx->hi[x % 5] + tol)) {
-							fprintf(stderr, "filter %d pixel (%d, %d) channel %d: %a, traced range [%a, %a]\n",
-							        filt, x / 5, y, x % 5, v, ctx->lo[x % 5], ctx->hi[x % 5]);
-							FZ_CHECK(!"filtered colour finite and inside the traced range");
-						}
-					}
-				}
-			free(fo);
-		}
 		free(ref.out);
 		free(ref.counts);
 		free(rctx);

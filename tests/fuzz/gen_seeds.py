@@ -42,6 +42,8 @@ def frame(preset=0, primary=None, refine=None, escalate=None, mode=None, metric=
           pattern=1, seed=1, stripe=20, abort=None, opad=0, cpad=0, runflags=0,
           prev=None, tiles_a=(), tiles_b=()):
     b = [preset]
+    # metric: fuzz_frame still reads this byte but ignores it (the metric
+    # option is gone; the byte keeps the stored corpus's layout)
     for v, count in ((primary, 2), (refine, 3), (escalate, 3), (mode, 3), (metric, 3), (isa, 4)):
         b.append(KEEP if v is None else enum(v, count))
     p = params or {}

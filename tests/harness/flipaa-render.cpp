@@ -4,9 +4,10 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 //
 // Renders an image through the kernel with a trace callback that either
-// plays back a dense no-AA field (--field, DESIGN.md section 5) or evaluates
-// an analytic scene (--scene), and prints result rows (rays/pixel, refined
-// share, error against the reference) for the kernel and for fixed anchors.
+// plays back a dense no-AA field (--field; dense-field playback, harness.h)
+// or evaluates an analytic scene (--scene), and prints result rows
+// (rays/pixel, refined share, error against the reference) for the kernel
+// and for fixed anchors.
 // Run with --help for the options.
 #include <cerrno>
 #include <cstdio>
@@ -35,19 +36,18 @@ const char *kUsage =
 	"                   pixel) are cached (default: $FLIPAA_REF_CACHE, else none)\n"
 	"methods (rows; default: the anchors and one kernel row)\n"
 	"  --method M       add a row; M is an anchor (noaa, grid10 = 3x3 grid + centre,\n"
-	"                   rooks8 = 8 N-rooks), a preset name (paper-tri, paper-quad,\n"
-	"                   fast, high) or 'kernel' (the --preset plus overrides)\n"
+	"                   rooks8 = 8 N-rooks), a preset name (@PRESETS@)\n"
+	"                   or 'kernel' (the --preset plus overrides)\n"
 	"  --all            the anchors and the four presets\n"
 	"kernel configuration (overrides apply to every kernel row)\n"
 	"  --preset NAME    base preset of the 'kernel' row (default fast)\n"
 	"  --primary tri|quad  --refine none|rgss4|nrooks16  --escalate none|rgss4|nrooks16\n"
-	"  --mode frame|previous|fixed (previous: the frame is played twice, the\n"
+	"  --mode @MODES@ (previous: the frame is played twice, the\n"
 	"                   second one reported)\n"
 	"  --thr-scale X  --thr-floor X  --thr-cap X  --thr-fixed X  --esc-scale X\n"
-	"  --budget X      FRAME mode: refine the share X of pixels with the largest gradients\n"
 	"  --primary-weight W  weight of primary samples in refined pixels (0..1)\n"
-	"  --metric sum|max|luma  --gamma G  --jitter J  --transmit\n"
-	"  --block2x2  --neighbour  --quadrants  --no-flags  --isa auto|scalar|sse2|sse41\n"
+	"  --gamma G  --jitter J  --transmit\n"
+	"  --block2x2  --quadrants  --no-flags  --isa @ISAS@\n"
 	"  --threads N      tiles rendered by N threads (default 1)\n"
 	"  --tile N         tile size in pixels (default 32)\n"
 	"output\n"
@@ -70,6 +70,28 @@ const char *kUsage =
 	"value clamped to [0,1], ^(1/2.2), quantised to 8 bits; RMSE/PSNR/max over\n"
 	"R, G, B in units of full scale; >2 and >8 = share of pixels with a channel\n"
 	"off by more than 2/255 and 8/255.  linPSNR: clamped linear values.\n";
+
+// The library's names of values 0 .. count-1 of an enum, joined by sep.
+template <class E> std::string names(const char *(*name)(E), int count, const char *sep)
+{
+	std::string s;
+	for (int v = 0; v < count; ++v)
+		s += std::string(v ? sep : "") + name(E(v));
+	return s;
+}
+
+std::string usage_text()
+{
+	std::string u = kUsage;
+	const std::pair<const char *, std::string> fill[] = {
+		{"@PRESETS@", names(flipaa_preset_name, FLIPAA_PRESET_COUNT, ", ")},
+		{"@MODES@", names(flipaa_threshold_mode_name, FLIPAA_THRESHOLD_MODE_COUNT, "|")},
+		{"@ISAS@", names(flipaa_isa_name, FLIPAA_ISA_COUNT, "|")},
+	};
+	for (auto &f : fill)
+		u.replace(u.find(f.first), std::strlen(f.first), f.second);
+	return u;
+}
 
 [[noreturn]] void usage_error(const std::string &msg)
 {
@@ -109,13 +131,13 @@ flipaa_refine parse_refine(const char *s)
 struct Overrides {
 	bool primary = false, refine = false, escalate = false, mode = false;
 	bool thr_scale = false, thr_floor = false, thr_cap = false, thr_fixed = false;
-	bool esc_scale = false, budget = false, pweight = false, metric = false, gamma = false, jitter = false;
+	bool esc_scale = false, pweight = false, gamma = false, jitter = false;
 	bool transmit = false, flags = false, isa = false;
 	flipaa_config v{};
 	bool any() const
 	{
 		return primary || refine || escalate || mode || thr_scale || thr_floor || thr_cap ||
-		       thr_fixed || esc_scale || budget || pweight || metric || gamma || jitter || transmit || flags || isa;
+		       thr_fixed || esc_scale || pweight || gamma || jitter || transmit || flags || isa;
 	}
 	void apply(flipaa_config &c) const
 	{
@@ -128,9 +150,7 @@ struct Overrides {
 		if (thr_cap) c.threshold_cap = v.threshold_cap;
 		if (thr_fixed) c.threshold_fixed = v.threshold_fixed;
 		if (esc_scale) c.escalate_scale = v.escalate_scale;
-		if (budget) c.refine_budget = v.refine_budget;
 		if (pweight) c.primary_weight = v.primary_weight;
-		if (metric) c.metric = v.metric;
 		if (gamma) c.gamma = v.gamma;
 		if (jitter) c.jitter = v.jitter;
 		if (transmit) c.use_transmit = v.use_transmit;
@@ -228,7 +248,7 @@ int main(int argc, char **argv)
 			return argv[++k];
 		};
 		if (a == "--help" || a == "-h") {
-			std::fputs(kUsage, stdout);
+			std::fputs(usage_text().c_str(), stdout);
 			return 0;
 		} else if (a == "--field") field = val();
 		else if (a == "--scale") fscale = parse_int("--scale", val());
@@ -250,41 +270,29 @@ int main(int argc, char **argv)
 		} else if (a == "--refine") { ov.refine = true; ov.v.refine = parse_refine(val()); }
 		else if (a == "--escalate") { ov.escalate = true; ov.v.escalate = parse_refine(val()); }
 		else if (a == "--mode") {
-			std::string s = val();
+			const char *s = val();
 			ov.mode = true;
-			if (s == "frame") ov.v.threshold_mode = FLIPAA_THRESHOLD_FRAME;
-			else if (s == "previous") ov.v.threshold_mode = FLIPAA_THRESHOLD_PREVIOUS;
-			else if (s == "fixed") ov.v.threshold_mode = FLIPAA_THRESHOLD_FIXED;
-			else usage_error("bad --mode " + s);
+			if (flipaa_threshold_mode_from_name(s, &ov.v.threshold_mode) != FLIPAA_OK)
+				usage_error(std::string("bad --mode ") + s + " (valid: " +
+				            names(flipaa_threshold_mode_name, FLIPAA_THRESHOLD_MODE_COUNT, ", ") + ")");
 		} else if (a == "--thr-scale") { ov.thr_scale = true; ov.v.threshold_scale = parse_double(a.c_str(), val()); }
 		else if (a == "--thr-floor") { ov.thr_floor = true; ov.v.threshold_floor = parse_double(a.c_str(), val()); }
 		else if (a == "--thr-cap") { ov.thr_cap = true; ov.v.threshold_cap = parse_double(a.c_str(), val()); }
 		else if (a == "--thr-fixed") { ov.thr_fixed = true; ov.v.threshold_fixed = parse_double(a.c_str(), val()); }
 		else if (a == "--esc-scale") { ov.esc_scale = true; ov.v.escalate_scale = parse_double(a.c_str(), val()); }
 		else if (a == "--primary-weight") { ov.pweight = true; ov.v.primary_weight = parse_double(a.c_str(), val()); }
-		else if (a == "--budget") { ov.budget = true; ov.v.refine_budget = parse_double(a.c_str(), val()); }
 		else if (a == "--gamma") { ov.gamma = true; ov.v.gamma = parse_double(a.c_str(), val()); }
 		else if (a == "--jitter") { ov.jitter = true; ov.v.jitter = parse_double(a.c_str(), val()); }
 		else if (a == "--transmit") { ov.transmit = true; ov.v.use_transmit = 1; }
-		else if (a == "--metric") {
-			std::string s = val();
-			ov.metric = true;
-			if (s == "sum") ov.v.metric = FLIPAA_METRIC_SUM;
-			else if (s == "max") ov.v.metric = FLIPAA_METRIC_MAX;
-			else if (s == "luma") ov.v.metric = FLIPAA_METRIC_LUMA;
-			else usage_error("bad --metric " + s);
-		} else if (a == "--block2x2") { ov.flags = true; ov.v.flags |= FLIPAA_FLAG_BLOCK2X2; }
-		else if (a == "--neighbour") { ov.flags = true; ov.v.flags |= FLIPAA_FLAG_NEIGHBOUR; }
+		else if (a == "--block2x2") { ov.flags = true; ov.v.flags |= FLIPAA_FLAG_BLOCK2X2; }
 		else if (a == "--quadrants") { ov.flags = true; ov.v.flags |= FLIPAA_FLAG_QUADRANTS; }
 		else if (a == "--no-flags") { ov.flags = true; ov.v.flags = 0; }
 		else if (a == "--isa") {
-			std::string s = val();
+			const char *s = val();
 			ov.isa = true;
-			if (s == "auto") ov.v.isa = FLIPAA_ISA_AUTO;
-			else if (s == "scalar") ov.v.isa = FLIPAA_ISA_SCALAR;
-			else if (s == "sse2") ov.v.isa = FLIPAA_ISA_SSE2;
-			else if (s == "sse41") ov.v.isa = FLIPAA_ISA_SSE41;
-			else usage_error("bad --isa " + s);
+			if (flipaa_isa_from_name(s, &ov.v.isa) != FLIPAA_OK)
+				usage_error(std::string("bad --isa ") + s + " (valid: " +
+				            names(flipaa_isa_name, FLIPAA_ISA_COUNT, ", ") + ")");
 		} else if (a == "--threads") threads = parse_int("--threads", val());
 		else if (a == "--tile") tile = parse_int("--tile", val());
 		else if (a == "--out") out = val();
@@ -309,7 +317,8 @@ int main(int argc, char **argv)
 		usage_error("--format is table or kv");
 	flipaa_preset base_preset;
 	if (flipaa_preset_from_name(preset_name.c_str(), &base_preset) != FLIPAA_OK)
-		usage_error("unknown preset " + preset_name);
+		usage_error("unknown preset '" + preset_name + "' (valid: " +
+		            names(flipaa_preset_name, FLIPAA_PRESET_COUNT, ", ") + ")");
 
 	if (all) {
 		for (auto &n : anchor_names())
@@ -405,12 +414,12 @@ int main(int argc, char **argv)
 				const flipaa_config &c = ko.cfg;
 				std::fprintf(stderr,
 				             "config %s: primary=%d refine=%d escalate=%d mode=%d scale=%g "
-				             "floor=%g cap=%g fixed=%g escalate_scale=%g metric=%d "
+				             "floor=%g cap=%g fixed=%g escalate_scale=%g "
 				             "transmit=%d gamma=%g jitter=%g flags=0x%x isa=%d\n",
 				             row.method.c_str(), int(c.primary), int(c.refine), int(c.escalate),
 				             int(c.threshold_mode), c.threshold_scale, c.threshold_floor,
 				             c.threshold_cap, c.threshold_fixed, c.escalate_scale,
-				             int(c.metric), c.use_transmit, c.gamma, c.jitter, c.flags,
+				             c.use_transmit, c.gamma, c.jitter, c.flags,
 				             int(c.isa));
 			}
 			row.res = render_kernel(*src, ko);

@@ -4,9 +4,16 @@
 // SPDX-License-Identifier: AGPL-3.0-or-later
 //
 // The harness renders images through libflipaa with a trace callback that
-// either reads a dense no-AA render ("field playback", DESIGN.md section 5)
-// or evaluates an analytic shading function, and scores the result against
-// a reference with OpenImageIO.
+// either reads a dense no-AA render (dense-field playback, FieldSource
+// below) or evaluates an analytic shading function, and scores the result
+// against a reference with OpenImageIO.
+//
+// Dense-field playback: a scene is rendered once without anti-aliasing at S
+// times the target size; every ray the kernel asks for is then answered by
+// the dense sample at its position instead of by the ray tracer, so one
+// dense render serves any number of sampling configurations.  Every pattern
+// point of the kernel lies on a 1/16-pixel lattice, so with S = 8 or 16 no
+// position needs rounding (rounded() counts those that do).
 #ifndef FLIPAA_HARNESS_H
 #define FLIPAA_HARNESS_H
 
@@ -17,6 +24,7 @@
 #include <thread>
 #include <vector>
 
+#define FLIPAA_EXPERIMENTAL_API 1 // flipaa_unique_primary_samples in the checks
 #include "flipaa.h"
 
 namespace harness {
@@ -52,8 +60,10 @@ public:
 	                                         std::string &err);
 	void sample(double x, double y, float rgb[3]) const override;
 	std::string name() const override { return label; }
-	// The shifted box reference of DESIGN.md section 5: trapezoid weights
-	// 1/2, 1, ..., 1, 1/2 over the (S+1)^2 dense points of each pixel,
+	// The shifted box reference: the box filter over the pixel, integrated
+	// with the trapezoid rule on the dense lattice, i.e. weights
+	// 1/2, 1, ..., 1, 1/2 over the (S+1)^2 dense points of each pixel
+	// (shifted by the same +1/(2S) pixel as the playback, see field.cpp),
 	// indices clamped at the field border.
 	Image reference() const;
 	uint64_t rounded() const { return nrounded.load(); }

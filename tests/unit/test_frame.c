@@ -157,9 +157,6 @@ static void tiling_independence(void)
 			flipaa_config_preset(&cfg, (flipaa_preset)preset);
 			cfg.threshold_mode = (flipaa_threshold_mode)mode;
 			cfg.jitter = 0.5;
-			cfg.flags |= (preset & 1) ? FLIPAA_FLAG_NEIGHBOUR : 0;
-			if (preset == FLIPAA_PRESET_FAST || preset == FLIPAA_PRESET_PAPER_QUAD)
-				cfg.refine_budget = 0.1;
 			render_threads(&cfg, w, h, tiles[0][0], tiles[0][1], tiles[0][2], tiles[0][3], &sc, ref, rc, &thr0, &mean0);
 			for (t = 1; t < 6; t++) {
 				double thr, mean;
@@ -267,29 +264,6 @@ static void thresholds(void)
 	cfg.threshold_cap = 0.01;
 	CHECK_STATUS(tu_render(&cfg, 8, 4, NULL, 3, 3, two_tone, NULL, img, NULL, NULL, &t), FLIPAA_OK);
 	CHECK(t == 0.01);
-	/* a refinement budget: the 4 edge pixels tie, so a budget of one pixel
-	 * refines the whole tied bin; a budget of 3/4 refines them and stops */
-	cfg.threshold_cap = 4.0;
-	cfg.refine_budget = 1.0 / 32;
-	memset(&st, 0, sizeof st);
-	CHECK_STATUS(tu_render(&cfg, 8, 4, NULL, 3, 3, two_tone, NULL, img, NULL, &st, &t), FLIPAA_OK);
-	CHECK(st.pixels_refined == 4 && t < 3.0);
-	cfg.refine_budget = 0.75;
-	memset(&st, 0, sizeof st);
-	CHECK_STATUS(tu_render(&cfg, 8, 4, NULL, 3, 3, two_tone, NULL, img, NULL, &st, &t), FLIPAA_OK);
-	CHECK(st.pixels_refined == 4);
-	{
-		/* on a painted frame the refined share is the budget plus at most
-		 * the pixels tied in the crossing bin */
-		float *big = malloc(64 * 48 * 5 * sizeof(float));
-		tu_scene sc = { 0, 5.0 };
-		cfg.refine_budget = 0.2;
-		memset(&st, 0, sizeof st);
-		CHECK_STATUS(tu_render(&cfg, 64, 48, NULL, 16, 16, tu_trace, &sc, big, NULL, &st, &t), FLIPAA_OK);
-		CHECK(st.pixels_refined >= (uint64_t)(0.2 * 64 * 48) && st.pixels_refined <= (uint64_t)(0.21 * 64 * 48));
-		free(big);
-		cfg.refine_budget = 0.0;
-	}
 	/* previous-frame mode: first frame uses threshold_fixed, then the mean */
 	{
 		flipaa_frame *f;
@@ -545,7 +519,6 @@ static void bad_input(void)
 	BAD(refine, (flipaa_refine)3, FLIPAA_ERROR_OPTION);
 	BAD(escalate, FLIPAA_REFINE_RGSS4, FLIPAA_ERROR_OPTION);         /* same as refine */
 	BAD(threshold_mode, (flipaa_threshold_mode)3, FLIPAA_ERROR_OPTION);
-	BAD(metric, (flipaa_metric)3, FLIPAA_ERROR_OPTION);
 	BAD(flags, 0x80u, FLIPAA_ERROR_OPTION);
 	BAD(isa, (flipaa_isa)9, FLIPAA_ERROR_OPTION);
 	BAD(threshold_scale, 0.0, FLIPAA_ERROR_THRESHOLD);
@@ -556,8 +529,8 @@ static void bad_input(void)
 	BAD(threshold_fixed, 4.5, FLIPAA_ERROR_THRESHOLD);
 	BAD(threshold_fixed, -1.0, FLIPAA_ERROR_THRESHOLD);
 	BAD(escalate_scale, INFINITY, FLIPAA_ERROR_THRESHOLD);
-	BAD(refine_budget, 1.5, FLIPAA_ERROR_THRESHOLD);
-	BAD(refine_budget, NAN, FLIPAA_ERROR_THRESHOLD);
+	BAD(primary_weight, 1.5, FLIPAA_ERROR_THRESHOLD);
+	BAD(primary_weight, NAN, FLIPAA_ERROR_THRESHOLD);
 	BAD(gamma, 0.0, FLIPAA_ERROR_GAMMA);
 	BAD(gamma, NAN, FLIPAA_ERROR_GAMMA);
 	BAD(jitter, 1.5, FLIPAA_ERROR_JITTER);
@@ -695,36 +668,57 @@ static void counting(void)
 	}
 }
 
-/* ---- 3x3 reconstruction filters ----------------------------------------- */
-static void filters(void)
+/* ---- names ---------------------------------------------------------------- */
+/* Every value's name parses back to it, and the names are the ones the
+ * README, the man page and POV-Ray's options use. */
+static void names(void)
 {
-	float in[7 * 5 * 5], out[7 * 5 * 5];
-	int f, p;
-	for (p = 0; p < 7 * 5 * 5; p++)
-		in[p] = 0.25f;
-	for (f = 0; f < 3; f++) {
-		CHECK_STATUS(flipaa_filter_image((flipaa_filter)f, 7, 5, in, 35, out, 35), FLIPAA_OK);
-		for (p = 0; p < 7 * 5 * 5; p++)
-			CHECK(fabsf(out[p] - 0.25f) < 1e-6f);   /* flat stays flat, borders too */
+	static const char *const presets[] = { "paper-tri", "paper-quad", "fast", "high" };
+	static const char *const modes[] = { "frame", "previous", "fixed" };
+	static const char *const isas[] = { "auto", "scalar", "sse2", "sse41" };
+	flipaa_preset p;
+	flipaa_threshold_mode m;
+	flipaa_isa a;
+	int v;
+	CHECK(FLIPAA_PRESET_COUNT == 4 && FLIPAA_THRESHOLD_MODE_COUNT == 3 && FLIPAA_ISA_COUNT == 4);
+	for (v = 0; v < FLIPAA_PRESET_COUNT; v++) {
+		CHECK(flipaa_preset_name((flipaa_preset)v) && strcmp(flipaa_preset_name((flipaa_preset)v), presets[v]) == 0);
+		CHECK_STATUS(flipaa_preset_from_name(presets[v], &p), FLIPAA_OK);
+		CHECK(p == (flipaa_preset)v);
 	}
-	memset(in, 0, sizeof in);
-	in[(2 * 7 + 3) * 5] = 1.0f;                   /* an impulse at (3, 2) */
-	CHECK_STATUS(flipaa_filter_image(FLIPAA_FILTER_TENT3, 7, 5, in, 35, out, 35), FLIPAA_OK);
-	CHECK(fabsf(out[(2 * 7 + 3) * 5] - 0.36f) < 1e-6f);
-	CHECK(out[(2 * 7 + 2) * 5] == out[(2 * 7 + 4) * 5] && out[(1 * 7 + 3) * 5] == out[(3 * 7 + 3) * 5]);
-	CHECK(fabsf(out[(1 * 7 + 2) * 5] - 0.04f) < 1e-6f);
-	CHECK(out[(0 * 7 + 3) * 5] == 0.0f && out[(2 * 7 + 3) * 5 + 1] == 0.0f);
-	CHECK_STATUS(flipaa_filter_image(FLIPAA_FILTER_BOX, 7, 5, in, 35, out, 35), FLIPAA_OK);
-	CHECK(memcmp(in, out, sizeof in) == 0);
-	CHECK_STATUS(flipaa_filter_image((flipaa_filter)3, 7, 5, in, 35, out, 35), FLIPAA_ERROR_OPTION);
-	CHECK_STATUS(flipaa_filter_image(FLIPAA_FILTER_TENT3, 7, 5, NULL, 35, out, 35), FLIPAA_ERROR_NULL);
-	CHECK_STATUS(flipaa_filter_image(FLIPAA_FILTER_TENT3, 0, 5, in, 35, out, 35), FLIPAA_ERROR_SIZE);
-	CHECK_STATUS(flipaa_filter_image(FLIPAA_FILTER_TENT3, 7, 5, in, 34, out, 35), FLIPAA_ERROR_STRIDE);
+	for (v = 0; v < FLIPAA_THRESHOLD_MODE_COUNT; v++) {
+		CHECK(flipaa_threshold_mode_name((flipaa_threshold_mode)v) &&
+		      strcmp(flipaa_threshold_mode_name((flipaa_threshold_mode)v), modes[v]) == 0);
+		CHECK_STATUS(flipaa_threshold_mode_from_name(modes[v], &m), FLIPAA_OK);
+		CHECK(m == (flipaa_threshold_mode)v);
+	}
+	for (v = 0; v < FLIPAA_ISA_COUNT; v++) {
+		CHECK(flipaa_isa_name((flipaa_isa)v) && strcmp(flipaa_isa_name((flipaa_isa)v), isas[v]) == 0);
+		CHECK_STATUS(flipaa_isa_from_name(isas[v], &a), FLIPAA_OK);
+		CHECK(a == (flipaa_isa)v);
+	}
+	CHECK(flipaa_preset_name((flipaa_preset)FLIPAA_PRESET_COUNT) == NULL);
+	CHECK(flipaa_threshold_mode_name((flipaa_threshold_mode)-1) == NULL);
+	CHECK(flipaa_isa_name((flipaa_isa)FLIPAA_ISA_COUNT) == NULL);
+	/* unknown, empty, differently cased names leave *out alone */
+	p = FLIPAA_PRESET_HIGH;
+	CHECK_STATUS(flipaa_preset_from_name("Fast", &p), FLIPAA_ERROR_PRESET);
+	CHECK_STATUS(flipaa_preset_from_name("", &p), FLIPAA_ERROR_PRESET);
+	CHECK(p == FLIPAA_PRESET_HIGH);
+	m = FLIPAA_THRESHOLD_FIXED;
+	CHECK_STATUS(flipaa_threshold_mode_from_name("frames", &m), FLIPAA_ERROR_OPTION);
+	CHECK(m == FLIPAA_THRESHOLD_FIXED);
+	a = FLIPAA_ISA_SSE2;
+	CHECK_STATUS(flipaa_isa_from_name("SSE4.1", &a), FLIPAA_ERROR_OPTION);
+	CHECK(a == FLIPAA_ISA_SSE2);
+	CHECK_STATUS(flipaa_preset_from_name(NULL, &p), FLIPAA_ERROR_NULL);
+	CHECK_STATUS(flipaa_threshold_mode_from_name("frame", NULL), FLIPAA_ERROR_NULL);
+	CHECK_STATUS(flipaa_isa_from_name(NULL, &a), FLIPAA_ERROR_NULL);
 }
 
 int main(void)
 {
-	filters();
+	names();
 	traced_once();
 	tiling_independence();
 	partial_renders();

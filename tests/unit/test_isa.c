@@ -7,7 +7,7 @@
  * Two levels: the per-ISA kernels on painted inputs (every size 0..37, so
  * the vector bodies and the scalar tails both run; encoded values at 0 and
  * 65535; colours NaN, +-Inf, 1e30, negative, denormal, -0), and whole frames
- * of every preset and metric rendered with each ISA.
+ * of every preset rendered with each ISA.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "testutil.h"
@@ -46,7 +46,7 @@ static uint16_t paint_u16(void)
 
 static void kernel_level(const fa_kernels *ref, const fa_kernels *k)
 {
-	int n, kk, m, trial;
+	int n, kk, trial;
 	for (trial = 0; trial < 20; trial++)
 		for (n = 0; n <= 37; n++)
 			for (kk = 3; kk <= 4; kk++) {
@@ -57,13 +57,13 @@ static void kernel_level(const fa_kernels *ref, const fa_kernels *k)
 				int q;
 				for (q = 0; q < 16 * 40; q++)
 					e[q] = paint_u16();
-				for (m = 0; m < 3; m++) {
-					fa_grad_job gj = { n, kk, 40, (flipaa_metric)m, e, g1, s1 };
-					fa_grad_job gk = { n, kk, 40, (flipaa_metric)m, e, g2, s2 };
+				{
+					fa_grad_job gj = { n, kk, 40, e, g1, s1 };
+					fa_grad_job gk = { n, kk, 40, e, g2, s2 };
 					ref->gradients(&gj);
 					k->gradients(&gk);
 					if (memcmp(g1, g2, (size_t)n * 4) || memcmp(s1, s2, (size_t)n * 4)) {
-						fprintf(stderr, "isa %d gradients differ: n %d k %d metric %d\n", (int)k->isa, n, kk, m);
+						fprintf(stderr, "isa %d gradients differ: n %d k %d\n", (int)k->isa, n, kk);
 						tu_failures++;
 					}
 				}
@@ -93,32 +93,30 @@ static void kernel_level(const fa_kernels *ref, const fa_kernels *k)
 static void frame_level(flipaa_isa isa)
 {
 	const int w = 45, h = 33;
-	int preset, metric, tr;
+	int preset, tr;
 	tu_scene sc = { 1, 4.0 };
 	for (preset = 0; preset < FLIPAA_PRESET_COUNT; preset++)
-		for (metric = 0; metric < 3; metric++)
-			for (tr = 0; tr < 2; tr++) {
-				flipaa_config cfg;
-				float *a = malloc((size_t)w * h * 5 * 4), *b = malloc((size_t)w * h * 5 * 4);
-				uint8_t ca[45 * 33], cb[45 * 33];
-				double ta, tb;
-				flipaa_stats sa = { 0 }, sb = { 0 };
-				flipaa_config_preset(&cfg, (flipaa_preset)preset);
-				cfg.metric = (flipaa_metric)metric;
-				cfg.use_transmit = tr;
-				cfg.flags = FLIPAA_FLAGS_ALL;
-				cfg.isa = FLIPAA_ISA_SCALAR;
-				CHECK_STATUS(tu_render(&cfg, w, h, NULL, 16, 8, tu_trace, &sc, a, ca, &sa, &ta), FLIPAA_OK);
-				cfg.isa = isa;
-				CHECK_STATUS(tu_render(&cfg, w, h, NULL, 16, 8, tu_trace, &sc, b, cb, &sb, &tb), FLIPAA_OK);
-				if (memcmp(a, b, (size_t)w * h * 5 * 4) || memcmp(ca, cb, sizeof ca) || memcmp(&ta, &tb, sizeof ta) ||
-				    memcmp(&sa, &sb, sizeof sa)) {
-					fprintf(stderr, "isa %d frame differs: preset %d metric %d transmit %d\n", (int)isa, preset, metric, tr);
-					tu_failures++;
-				}
-				free(a);
-				free(b);
+		for (tr = 0; tr < 2; tr++) {
+			flipaa_config cfg;
+			float *a = malloc((size_t)w * h * 5 * 4), *b = malloc((size_t)w * h * 5 * 4);
+			uint8_t ca[45 * 33], cb[45 * 33];
+			double ta, tb;
+			flipaa_stats sa = { 0 }, sb = { 0 };
+			flipaa_config_preset(&cfg, (flipaa_preset)preset);
+			cfg.use_transmit = tr;
+			cfg.flags = FLIPAA_FLAGS_ALL;
+			cfg.isa = FLIPAA_ISA_SCALAR;
+			CHECK_STATUS(tu_render(&cfg, w, h, NULL, 16, 8, tu_trace, &sc, a, ca, &sa, &ta), FLIPAA_OK);
+			cfg.isa = isa;
+			CHECK_STATUS(tu_render(&cfg, w, h, NULL, 16, 8, tu_trace, &sc, b, cb, &sb, &tb), FLIPAA_OK);
+			if (memcmp(a, b, (size_t)w * h * 5 * 4) || memcmp(ca, cb, sizeof ca) || memcmp(&ta, &tb, sizeof ta) ||
+			    memcmp(&sa, &sb, sizeof sa)) {
+				fprintf(stderr, "isa %d frame differs: preset %d transmit %d\n", (int)isa, preset, tr);
+				tu_failures++;
 			}
+			free(a);
+			free(b);
+		}
 }
 
 int main(void)

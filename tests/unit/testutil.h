@@ -10,6 +10,8 @@
 #ifndef FLIPAA_TESTUTIL_H
 #define FLIPAA_TESTUTIL_H
 
+/* the tests check the pattern helpers too */
+#define FLIPAA_EXPERIMENTAL_API 1
 #include "flipaa.h"
 
 #include <math.h>
