@@ -282,7 +282,7 @@ typedef struct fa_pixel {
 } fa_pixel;
 
 /* What a strategy adds to a refined pixel.  The tile resolves it to
- *   (prim_weight x sum of good primaries + sum) / (good x prim_weight + weight)
+ *   (prim_weight x sum of finite primaries + sum) / (finite primaries x prim_weight + weight)
  * with prim_weight = cfg.primary_weight when samples > 0, else 1. */
 typedef struct fa_refined {
 	float sum[5];     /* weighted sum of the refinement samples (r, g, b, f, t) */

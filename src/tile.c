@@ -41,9 +41,9 @@ static void plan_tile(const flipaa_frame *fr, const flipaa_rect *tile, fa_tile_p
 
 /* Pixel (x, j), column p of a tile tw wide: its primary samples into px,
  * their colours into the resolve buffer (non-finite ones as 0) and the
- * number of finite ones into *good. */
+ * number of finite ones into *finite_prims. */
 static void gather_pixel(const flipaa_frame *fr, const fa_store *st, int x, int j, int p, int tw,
-                         fa_scratch *sc, fa_pixel *px, int *good)
+                         fa_scratch *sc, fa_pixel *px, int *finite_prims)
 {
 	fa_ref refs[4];
 	int s, ch;
@@ -51,7 +51,7 @@ static void gather_pixel(const flipaa_frame *fr, const fa_store *st, int x, int 
 	px->j = j;
 	px->k = fa_pixel_refs(fr->cfg.primary, x, j, refs);
 	px->have_range = 0;
-	*good = 0;
+	*finite_prims = 0;
 	memset(px->lo, 0, sizeof px->lo);
 	memset(px->hi, 0, sizeof px->hi);
 	for (s = 0; s < 4; s++)
@@ -63,7 +63,7 @@ static void gather_pixel(const flipaa_frame *fr, const fa_store *st, int x, int 
 			sc->prim_colour[(s * 5 + ch) * tw + p] = smp->bad ? 0.0f : smp->c[ch];
 		if (smp->bad)
 			continue;
-		(*good)++;
+		(*finite_prims)++;
 		for (ch = 0; ch < 4; ch++) {
 			if (!px->have_range || smp->e[ch] < px->lo[ch]) px->lo[ch] = smp->e[ch];
 			if (!px->have_range || smp->e[ch] > px->hi[ch]) px->hi[ch] = smp->e[ch];
@@ -81,12 +81,12 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 	int tw = tile->x1 - tile->x0, dw = pl->decide.x1 - pl->decide.x0, p, k = 0, ch;
 	fa_resolve_job job;
 	for (p = 0; p < tw; p++) {
-		int x = tile->x0 + p, good;
+		int x = tile->x0 + p, finite_prims;
 		uint8_t decision = sc->decision[(size_t)(j - pl->decide.y0) * dw + (x - pl->decide.x0)];
 		fa_pixel px;
 		fa_refined ref;
 		memset(&ref, 0, sizeof ref);
-		gather_pixel(fr, st, x, j, p, tw, sc, &px, &good);
+		gather_pixel(fr, st, x, j, p, tw, sc, &px, &finite_prims);
 		k = px.k;
 		if (decision && fr->refiner) {
 			flipaa_status status;
@@ -101,13 +101,13 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 			sc->refined_sum[ch * tw + p] = ref.sum[ch];
 		if (ref.samples > 0) {
 			sc->prim_weight[p] = (float)fr->cfg.primary_weight;
-			sc->count[p] = (float)good * sc->prim_weight[p] + ref.weight;
+			sc->count[p] = (float)finite_prims * sc->prim_weight[p] + ref.weight;
 		} else {
 			sc->prim_weight[p] = 1.0f;
-			sc->count[p] = (float)good;
+			sc->count[p] = (float)finite_prims;
 		}
 		if (want_counts)
-			sc->counts[(size_t)(j - tile->y0) * tw + p] = (uint8_t)(good + ref.samples);
+			sc->counts[(size_t)(j - tile->y0) * tw + p] = (uint8_t)(finite_prims + ref.samples);
 	}
 	job.n = tw;
 	job.k = k;
