@@ -440,6 +440,157 @@ def fmt(v, spec):
     return format(v, spec)
 
 
+# ---------------------------------------------------------------- stock curve
+#
+# The stock-equivalent speed-up of an +AM4 setting on one scene is the cost
+# stock POV-Ray's best curve needs for the +AM4 image's PSNR, over the +AM4
+# cost.  Stock's curve is the upper concave hull of its settings and of +AM0
+# (a stock setting too, at cost 1) in (log cost, PSNR), cut at its highest
+# point: the most favourable reading for stock, as if +A could be tuned
+# between its settings and as if more cost never lowered the PSNR.  Cost is
+# anything per render over +AM0's of the same scene: the trace CPU time
+# (ratio) or the rays per pixel.
+
+# an exact image (PSNR inf) counts as this many dB, above any 8- or 16-bit
+# error, so the curve stays finite
+EXACT_PSNR = 100.0
+
+
+def _finite_psnr(p):
+    return EXACT_PSNR if math.isinf(p) else p
+
+
+def stock_curve(points):
+    """points: [(cost, psnr)] of the stock settings (+AM0 among them, if it is
+    to be the left end).  Returns the vertices [(log cost, psnr)] of their
+    upper concave hull, left to right, up to the highest PSNR."""
+    pts = sorted((math.log(c), _finite_psnr(p)) for c, p in points)
+    hull = []
+    for x, y in pts:
+        if hull and hull[-1][0] == x:      # equal cost: keep the better
+            if y <= hull[-1][1]:
+                continue
+            hull.pop()
+        # drop the last vertex while it lies on or below the chord to (x, y)
+        while len(hull) >= 2 and ((hull[-1][0] - hull[-2][0]) * (y - hull[-2][1])
+                                  - (hull[-1][1] - hull[-2][1]) * (x - hull[-2][0])) >= 0:
+            hull.pop()
+        hull.append((x, y))
+    top = max(range(len(hull)), key=lambda i: hull[i][1])
+    return hull[:top + 1]
+
+
+def curve_cost(curve, psnr):
+    """(mark, log cost) the curve needs to reach psnr: mark "" where it
+    crosses psnr (linear in log cost between vertices), ">" with None where
+    it never does, "<" with its left end where psnr is at or below the left
+    end (the curve needs at most that cost)."""
+    psnr = _finite_psnr(psnr)
+    if psnr > curve[-1][1]:
+        return ">", None
+    if psnr <= curve[0][1]:
+        return "<", curve[0][0]
+    for (x0, y0), (x1, y1) in zip(curve, curve[1:]):
+        if y0 < psnr <= y1:
+            return "", x0 + (x1 - x0) * (psnr - y0) / (y1 - y0)
+    raise AssertionError("curve not monotonic")
+
+
+def curve_psnr(curve, logcost):
+    """(mark, PSNR) of the curve at log cost: "" inside it (and past its
+    highest point, where it stays flat), "<" left of its left end (the
+    curve's cheapest PSNR, at a cost the curve cannot go down to)."""
+    if logcost < curve[0][0]:
+        return "<", curve[0][1]
+    for (x0, y0), (x1, y1) in zip(curve, curve[1:]):
+        if logcost <= x1:
+            return "", y0 + (y1 - y0) * (logcost - x0) / (x1 - x0)
+    return "", curve[-1][1]
+
+
+def stock_equivalent(stock, cost, psnr):
+    """Stock-equivalent reading of one +AM4 result (cost over +AM0's, PSNR)
+    against stock's [(cost, psnr)] on the same scene.  Returns a dict:
+      speedup, speedup_mark  stock's cost for psnr / cost; ">" a lower bound
+                             (stock never gets there: its dearest setting's
+                             cost / cost), "<" an upper bound (psnr at or
+                             below the curve's left end)
+      stock_cost             the cost stock needs (None with ">")
+      gain_db, gain_mark     psnr minus the curve's PSNR at cost; "<" an upper
+                             bound where cost is beyond stock's dearest
+                             setting (more cost might buy stock more), ">" a
+                             lower bound where cost is below the left end"""
+    curve = stock_curve(stock)
+    mark, x = curve_cost(curve, psnr)
+    dearest = max(c for c, _ in stock)
+    if mark == ">":
+        need = None
+        speedup = dearest / cost
+    else:
+        need = math.exp(x)
+        speedup = need / cost
+    lc = math.log(cost)
+    gmark, at = curve_psnr(curve, lc)
+    gain = _finite_psnr(psnr) - at
+    if gmark == "<":
+        gmark = ">"     # the curve there is at most its left end: gain at least
+    elif cost > dearest:
+        gmark = "<"
+    return {"speedup": speedup, "speedup_mark": mark, "stock_cost": need,
+            "gain_db": gain, "gain_mark": gmark}
+
+
+def scene_speedups(rows, stock_ids, am4_ids, key, with_am0=True):
+    """rows of one scene and size (corpus-report's results).  key: the cost
+    column ("cpu_ratio" or "rays_per_pixel"), taken over +AM0's.  Returns
+    {method: stock_equivalent(...)} for each +AM4 method of am4_ids with a
+    row; {} where +AM0's PSNR is inf (nothing to anti-alias) or a stock
+    setting is missing."""
+    by = {r["method"]: r for r in rows}
+    am0 = by.get("am0")
+    if (am0 is None or am0.get("psnr") is None or math.isinf(am0["psnr"])
+            or not am0.get(key)):
+        return {}
+    stock = []
+    for sid in stock_ids:
+        r = by.get(sid)
+        if r is None or r.get(key) is None or r.get("psnr") is None:
+            return {}
+        stock.append((r[key] / am0[key], r["psnr"]))
+    if with_am0:
+        stock.append((1.0, am0["psnr"]))
+    out = {}
+    for mid in am4_ids:
+        r = by.get(mid)
+        if r is None or r.get(key) is None or r.get("psnr") is None:
+            continue
+        out[mid] = stock_equivalent(stock, r[key] / am0[key], r["psnr"])
+    return out
+
+
+def summarise_speedups(per_scene):
+    """per_scene: {scene: stock_equivalent dict} of one +AM4 method.  Median
+    (bounds counted at their bound), worst (scene, mark, value), the scenes
+    below 1.0 [(scene, mark, value)], the median gain in dB and the worst
+    (scene, mark, dB)."""
+    if not per_scene:
+        return None
+    items = sorted(per_scene.items())
+    worst = min(items, key=lambda kv: kv[1]["speedup"])
+    worst_db = min(items, key=lambda kv: kv[1]["gain_db"])
+    return {"scenes": len(items),
+            "median": statistics.median(v["speedup"] for _, v in items),
+            "worst": (worst[0], worst[1]["speedup_mark"], worst[1]["speedup"]),
+            "below1": [(s, v["speedup_mark"], v["speedup"]) for s, v in items
+                       if v["speedup"] < 1.0],
+            "median_gain_db": statistics.median(v["gain_db"] for _, v in items),
+            "worst_gain_db": (worst_db[0], worst_db[1]["gain_mark"], worst_db[1]["gain_db"])}
+
+
+def fmt_mark(mark, v, spec=".2f"):
+    return "-" if v is None else mark + format(v, spec)
+
+
 def measure(povray, scene, width, height, methods, imgdir, ref, rounds=3, threads=2,
             depth=8, progress=True):
     """Render methods [(id, args)] of scene back to back, rounds times, with
