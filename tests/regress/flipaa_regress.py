@@ -206,6 +206,8 @@ _AAOFF_RE = re.compile(r"Antialiasing\.+Off")
 _AM4_RE = re.compile(r"Adaptive AA \(Method 4\): preset (\S+), threshold \((\w+)\) ([\d.]+|-)")
 _AM4_REFINED_RE = re.compile(r"AA Pixels:\s+(\d+)\s+Refined:\s+(\d+)\s+Share:\s+([\d.]+)%")
 _AM4_RAYS_RE = re.compile(r"Primary:\s+(\d+)\s+Extra:\s+(\d+)\s+Rays/Pxl:\s+([\d.]+)")
+# valgrind --tool=cachegrind's summary
+_IREFS_RE = re.compile(r"^==\d+== I\s+refs:\s+([\d,]+)", re.M)
 
 
 def parse_stats(text):
@@ -235,6 +237,9 @@ def parse_stats(text):
     if m:
         st["am4_primary"], st["am4_extra"] = int(m.group(1)), int(m.group(2))
         st["am4_rays_per_pixel"] = float(m.group(3))
+    m = _IREFS_RE.search(text)
+    if m:
+        st["irefs"] = int(m.group(1).replace(",", ""))
     for m in _TIME_RE.finditer(text):
         st["times"][m.group(1).strip()] = {"wall": float(m.group(5)),
                                            "threads": int(m.group(6)),
@@ -249,8 +254,10 @@ class RenderError(RuntimeError):
     pass
 
 
-def run_povray(povray, scene, args, width, height, out, threads=2, depth=8, timeout=3600):
-    """Render scene to out (PNG) and return the parsed statistics."""
+def run_povray(povray, scene, args, width, height, out, threads=2, depth=8, timeout=3600,
+               wrapper=()):
+    """Render scene to out (PNG) and return the parsed statistics.  wrapper:
+    a command the render runs under (e.g. valgrind and its options)."""
     out = os.path.abspath(out)
     os.makedirs(os.path.dirname(out), exist_ok=True)
     # povray runs in a scratch directory (it reads ./povray.ini), so a
@@ -260,7 +267,7 @@ def run_povray(povray, scene, args, width, height, out, threads=2, depth=8, time
     with tempfile.TemporaryDirectory(prefix="flipaa-render-") as cwd:
         # later options win: the scene's manifest options may override the
         # thread count (scenes that are deterministic only single-threaded)
-        cmd = [povray, "+I" + scene.path, "+L" + INCLUDE_DIR] + COMMON_ARGS
+        cmd = list(wrapper) + [povray, "+I" + scene.path, "+L" + INCLUDE_DIR] + COMMON_ARGS
         cmd += ["+W%d" % width, "+H%d" % height, "+WT%d" % threads,
                 "+FN%s" % ("16" if depth == 16 else ""), "+O" + out]
         cmd += scene.options + list(args)
@@ -287,6 +294,24 @@ def run_povray(povray, scene, args, width, height, out, threads=2, depth=8, time
     st["trace_cpu"] = tr["cpu"] if tr else None
     st["trace_wall"] = tr["wall"] if tr else None
     return st
+
+
+CACHEGRIND = ["valgrind", "--tool=cachegrind", "--cache-sim=no", "--cachegrind-out-file=/dev/null"]
+
+
+def count_instructions(povray, scene, args, width, height, out):
+    """Instructions POV-Ray executes to render scene with args at width x
+    height, one render thread, under valgrind's cachegrind ("I refs"), less
+    those of a 1x1 render with the same arguments (start-up and parse): a
+    deterministic stand-in for the trace time."""
+    full = run_povray(povray, scene, list(args), width, height, out, threads=1,
+                      wrapper=CACHEGRIND, timeout=6 * 3600)
+    tiny = run_povray(povray, scene, list(args), 1, 1, out + ".1x1.png", threads=1,
+                      wrapper=CACHEGRIND)
+    os.remove(out + ".1x1.png")
+    if full.get("irefs") is None or tiny.get("irefs") is None:
+        raise RenderError("no 'I refs' line in valgrind's output: %s" % " ".join(full["cmd"]))
+    return full["irefs"] - tiny["irefs"]
 
 
 _am4_cache = {}
