@@ -48,7 +48,7 @@ AC_CHECK_PROGS([CLANG], [clang clang-14], [])
 AM_CONDITIONAL([HAVE_CLANG], [test -n "$CLANG"])
 
 AC_PATH_PROG([PYTHON3], [python3], [])
-AC_PATH_PROG([POVRAY_STOCK], [povray], [], [/usr/bin:$PATH])
+AC_PATH_PROG([POVRAY_STOCK], [povray], [/usr/bin/povray], [/usr/bin:$PATH])
 
 AC_CONFIG_FILES([Makefile src/flipaa.pc])
 AC_OUTPUT

@@ -4,6 +4,10 @@
 #
 # Usage: build-povray.sh --srcdir TOP_SRCDIR --builddir TOP_BUILDDIR
 #                        [--sanitize address|thread]
+#        build-povray.sh --list-patches
+#
+# --list-patches prints the patch files patches/series names, in order, one
+# a line, and exits (patches/povray.am takes the list from here).
 #
 # --sanitize builds a second, instrumented POV-Ray for the hard-case tests
 # (tests/povray/sanitize.sh, make check-sanitize): POV-Ray and libflipaa are
@@ -41,12 +45,14 @@ set -eu
 srcdir=
 builddir=
 sanitize=
+list_patches=no
 while [ $# -gt 0 ]; do
 	case "$1" in
 		--srcdir) srcdir=$2; shift 2 ;;
 		--builddir) builddir=$2; shift 2 ;;
 		--sanitize) sanitize=$2; shift 2 ;;
-		-h|--help) sed -n '2,37p' "$0"; exit 0 ;;
+		--list-patches) list_patches=yes; shift ;;
+		-h|--help) sed -n '2,41p' "$0"; exit 0 ;;
 		*) echo "build-povray.sh: unknown argument '$1'" >&2; exit 2 ;;
 	esac
 done
@@ -54,6 +60,19 @@ done
 [ -n "$builddir" ] || builddir=$srcdir
 srcdir=$(cd "$srcdir" && pwd)
 builddir=$(cd "$builddir" && pwd)
+patchdir=$srcdir/patches
+
+# the patch series: the files patches/series names ('#' starts a comment)
+series=$patchdir/series
+if [ ! -f "$series" ]; then
+	echo "build-povray.sh: error: no $series" >&2
+	exit 1
+fi
+patches=$(sed -e 's/#.*//' -e '/^[[:space:]]*$/d' "$series")
+if [ "$list_patches" = yes ]; then
+	printf '%s\n' $patches
+	exit 0
+fi
 
 pkg_version=3.7.0.10
 deb_revision=2
@@ -94,7 +113,6 @@ if [ -n "$sanitize" ]; then
 	compiled_by="$compiled_by, -fsanitize=$sanitize"
 fi
 tree=$out/povray-$pkg_version
-patchdir=$srcdir/patches
 
 start_time=$(date +%s)
 say() { echo "build-povray: [$(($(date +%s) - start_time)) s] $*"; }
@@ -159,10 +177,6 @@ done
 # ---------------------------------------------------------------------------
 # 3. extract, patch, prebuild, configure
 # ---------------------------------------------------------------------------
-series=$patchdir/series
-[ -f "$series" ] || die "no $series"
-patches=$(sed -e 's/#.*//' -e '/^[[:space:]]*$/d' "$series")
-
 stamp=$( {
 	echo "$pkg_version-$deb_revision $configure_args $configure_cxxflags $configure_ldflags $compiled_by"
 	cat "$0" "$series"

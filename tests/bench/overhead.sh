@@ -15,7 +15,7 @@
 # cheap scene, so the share is a high estimate) and, when the wrapper is
 # given and found, advanced/chess2.pov without focal blur.
 #
-# Environment: POVRAY (default /usr/bin/povray), POVRAY_EXAMPLES (default
+# Environment: POVRAY_STOCK (default /usr/bin/povray), POVRAY_EXAMPLES (default
 # /usr/share/povray-3.7/scenes), POVRAY_INCLUDE (default
 # /usr/share/povray-3.7/include).  Exits 0 with a note if POV-Ray or the
 # examples are missing (a benchmark, not a test).
@@ -37,7 +37,7 @@ fi
 ns=$1
 shift
 extra="$*"
-povray=${POVRAY:-/usr/bin/povray}
+povray=${POVRAY_STOCK:-/usr/bin/povray}
 [ -n "$povray" ] || povray=/usr/bin/povray
 examples=${POVRAY_EXAMPLES:-/usr/share/povray-3.7/scenes}
 include=${POVRAY_INCLUDE:-/usr/share/povray-3.7/include}

@@ -11,8 +11,8 @@
 # float, unclamped), into OUTDIR/<name>-<WIDTH>x<HEIGHT>-s<SCALE>.exr.
 # POV-Ray runs in a scratch directory so it leaves nothing behind.  SCENE is
 # a path relative to the Debian examples directory without ".pov"; default:
-# the fast ones below.  Environment: POVRAY (default /usr/bin/povray),
-# POVRAY_SCENES (default /usr/share/povray-3.7/scenes), POVRAY_INCLUDE
+# the fast ones below.  Environment: POVRAY_STOCK (default /usr/bin/povray),
+# POVRAY_EXAMPLES (default /usr/share/povray-3.7/scenes), POVRAY_INCLUDE
 # (default /usr/share/povray-3.7/include), POVRAY_THREADS (default 1).
 # Existing outputs are kept (delete them to re-render).
 # Exit: 0 ok, 77 POV-Ray or the examples are not installed, 99 render error.
@@ -24,8 +24,8 @@ if [ $# -lt 4 ]; then
 fi
 outdir=$1 scale=$2 width=$3 height=$4
 shift 4
-povray=${POVRAY:-/usr/bin/povray}
-scenes_dir=${POVRAY_SCENES:-/usr/share/povray-3.7/scenes}
+povray=${POVRAY_STOCK:-/usr/bin/povray}
+scenes_dir=${POVRAY_EXAMPLES:-/usr/share/povray-3.7/scenes}
 include_dir=${POVRAY_INCLUDE:-/usr/share/povray-3.7/include}
 threads=${POVRAY_THREADS:-1}
 

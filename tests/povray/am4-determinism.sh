@@ -16,7 +16,7 @@ H=72
 am4() { # tag args...
 	_tag=$1
 	shift
-	render "$POVRAY_FLIPAA" "$_tag.log" +I"$scene" +W$W +H$H +FN +O"$_tag.png" +A0.3 +AM4 "$@" ||
+	render "$POVRAY_PATCHED" "$_tag.log" +I"$scene" +W$W +H$H +FN +O"$_tag.png" +A0.3 +AM4 "$@" ||
 		{ fail "$_tag: render failed: $(tail -n 1 "$_tag.log")"; return 1; }
 }
 same() { # a b what
@@ -47,7 +47,7 @@ if grep -q "Refined: *0 " fast-frame-wt1-bs32.log; then
 	fail "fast frame: no pixel refined, the scene does not exercise +AM4"
 fi
 # and +AM4 must differ from no anti-aliasing
-render "$POVRAY_FLIPAA" noaa.log +I"$scene" +W$W +H$H +FN +Onoaa.png -A
+render "$POVRAY_PATCHED" noaa.log +I"$scene" +W$W +H$H +FN +Onoaa.png -A
 if same_pixels noaa.png fast-frame-wt1-bs32.png; then
 	fail "+AM4 image equals the image without anti-aliasing"
 fi

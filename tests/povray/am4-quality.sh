@@ -17,10 +17,10 @@ rms() { # reference image -> RMS error
 }
 
 # shellcheck disable=SC2086
-render "$POVRAY_FLIPAA" ref.log +I"$scene" $size +FN +Oref.png +A0.0 +AM1 +R6 -J ||
+render "$POVRAY_PATCHED" ref.log +I"$scene" $size +FN +Oref.png +A0.0 +AM1 +R6 -J ||
 	hard_error "reference render failed: $(tail -n 1 ref.log)"
 # shellcheck disable=SC2086
-render "$POVRAY_FLIPAA" noaa.log +I"$scene" $size +FN +Onoaa.png -A ||
+render "$POVRAY_PATCHED" noaa.log +I"$scene" $size +FN +Onoaa.png -A ||
 	hard_error "render without anti-aliasing failed"
 noaa=$(rms ref.png noaa.png)
 [ -n "$noaa" ] || hard_error "idiff gave no RMS error"
@@ -28,7 +28,7 @@ echo "no anti-aliasing: RMS error $noaa"
 
 for preset in fast high paper-tri paper-quad; do
 	# shellcheck disable=SC2086
-	if ! render "$POVRAY_FLIPAA" "$preset.log" +I"$scene" $size +FN +O"$preset.png" +A0.3 +AM4 +AP$preset; then
+	if ! render "$POVRAY_PATCHED" "$preset.log" +I"$scene" $size +FN +O"$preset.png" +A0.3 +AM4 +AP$preset; then
 		fail "$preset: render failed"
 		continue
 	fi

@@ -11,7 +11,7 @@ require_tool oiiotool
 
 scene=$TEST_SCENES/edges.pov
 
-if render "$POVRAY_FLIPAA" map.log +I"$scene" +W96 +H72 +FN +Oimg.png +A0.3 +AM4 +APpaper-tri Antialias_Sample_Map=map.png; then
+if render "$POVRAY_PATCHED" map.log +I"$scene" +W96 +H72 +FN +Oimg.png +A0.3 +AM4 +APpaper-tri Antialias_Sample_Map=map.png; then
 	most=$(sed -n 's/^Sample map: written to map.png (white = \([0-9]*\) samples)/\1/p' map.log)
 	extra=$(sed -n 's/^Rays\/Pxl: *[0-9.]* *Extra: *\([0-9.]*\)/\1/p' map.log | head -n 1)
 	size=$(image_size map.png)
@@ -38,7 +38,7 @@ fi
 
 for target in no-such-dir/map.png /dev/full; do
 	rm -f img2.png
-	if render "$POVRAY_FLIPAA" bad.log +I"$scene" +W48 +H36 +FN +Oimg2.png +A0.3 +AM4 Antialias_Sample_Map=$target; then
+	if render "$POVRAY_PATCHED" bad.log +I"$scene" +W48 +H36 +FN +Oimg2.png +A0.3 +AM4 Antialias_Sample_Map=$target; then
 		if grep -q "^Sample map: NOT written to $target: " bad.log && [ -s img2.png ]; then
 			pass "sample map to $target: $(sed -n 's/^Sample map: //p' bad.log); image written"
 		else

@@ -18,7 +18,7 @@ for run in "paper-tri frame" "fast frame" "high fixed" "fast previous"; do
 	preset=$1
 	mode=$2
 	log=$preset-$mode.log
-	if ! render "$POVRAY_FLIPAA" "$log" +I"$scene" +W96 +H72 +FN +Oout.png +A0.3 +AM4 +AP$preset +AT$mode +WT2; then
+	if ! render "$POVRAY_PATCHED" "$log" +I"$scene" +W96 +H72 +FN +Oout.png +A0.3 +AM4 +AP$preset +AT$mode +WT2; then
 		fail "$preset $mode: render failed: $(tail -n 1 "$log")"
 		continue
 	fi
@@ -70,8 +70,8 @@ done
 thresholds() { # log -> the thresholds of its frames, one a line
 	sed -n 's/^Adaptive AA (Method 4): .*threshold ([a-z]*) \([0-9.]*\),.*/\1/p' "$1"
 }
-render "$POVRAY_FLIPAA" prev.log +I"$scene" +W64 +H48 +FN +Oprev.png +A0.9 +AM4 +ATprevious +KFI1 +KFF2 &&
-render "$POVRAY_FLIPAA" frame.log +I"$scene" +W64 +H48 +FN +Oframe.png +A0.9 +AM4 +ATframe
+render "$POVRAY_PATCHED" prev.log +I"$scene" +W64 +H48 +FN +Oprev.png +A0.9 +AM4 +ATprevious +KFI1 +KFF2 &&
+render "$POVRAY_PATCHED" frame.log +I"$scene" +W64 +H48 +FN +Oframe.png +A0.9 +AM4 +ATframe
 prev1=$(thresholds prev.log | sed -n 1p)
 prev2=$(thresholds prev.log | sed -n 2p)
 frame=$(thresholds frame.log | sed -n 1p)

@@ -13,7 +13,7 @@ reject() {
 	_what=$1
 	_msg=$2
 	shift 2
-	render "$POVRAY_FLIPAA" reject.log +I"$scene" +W16 +H12 -F "$@"
+	render "$POVRAY_PATCHED" reject.log +I"$scene" +W16 +H12 -F "$@"
 	_rc=$?
 	if [ "$_rc" -eq 0 ]; then
 		fail "$_what: accepted (exit 0)"
@@ -43,7 +43,7 @@ reject "+ATbogus" "mode 'bogus': Antialias_Threshold_Mode (+AT) must be one of f
 # every preset and threshold mode is accepted
 for preset in fast high paper-tri paper-quad; do
 	for mode in frame previous fixed; do
-		if render "$POVRAY_FLIPAA" ok.log +I"$scene" +W24 +H18 +FN +Ook.png +A +AM4 +AP$preset +AT$mode; then
+		if render "$POVRAY_PATCHED" ok.log +I"$scene" +W24 +H18 +FN +Ook.png +A +AM4 +AP$preset +AT$mode; then
 			pass "+AP$preset +AT$mode renders"
 		else
 			fail "+AP$preset +AT$mode: exit $? $(tail -n 1 ok.log)"
@@ -57,7 +57,7 @@ for size in 1x1 1x7 7x1 2x1 3x3 33x17 5x64; do
 	h=${size#*x}
 	for opts in "+ATfixed +BS4 +WT2" "+APhigh +ATframe +WT2 +BS5"; do
 		# shellcheck disable=SC2086
-		render "$POVRAY_FLIPAA" size.log +I"$scene" +W$w +H$h +FN +Osize.png +A +AM4 $opts
+		render "$POVRAY_PATCHED" size.log +I"$scene" +W$w +H$h +FN +Osize.png +A +AM4 $opts
 		rc=$?
 		if [ "$rc" -ne 0 ]; then
 			fail "${size} $opts: exit $rc $(tail -n 1 size.log)"
@@ -71,7 +71,7 @@ for size in 1x1 1x7 7x1 2x1 3x3 33x17 5x64; do
 done
 
 # a partial render of a single pixel in the middle of the image
-if render "$POVRAY_FLIPAA" one.log +I"$scene" +W33 +H17 +FN +Oone.png +A +AM4 +SC17 +EC17 +SR9 +ER9; then
+if render "$POVRAY_PATCHED" one.log +I"$scene" +W33 +H17 +FN +Oone.png +A +AM4 +SC17 +EC17 +SR9 +ER9; then
 	pass "1-pixel render area"
 else
 	fail "1-pixel render area: exit $? $(tail -n 1 one.log)"
@@ -86,7 +86,7 @@ for case in "parse error:parse_error.pov:Parse Error" "missing scene:no_such_sce
 	file=${rest%%:*}
 	msg=${rest#*:}
 	rm -f bad.png
-	render "$POVRAY_FLIPAA" bad.log +I"$file" +W16 +H12 +FN +Obad.png +A +AM4
+	render "$POVRAY_PATCHED" bad.log +I"$file" +W16 +H12 +FN +Obad.png +A +AM4
 	rc=$?
 	if [ "$rc" -eq 0 ] || [ "$rc" -gt 128 ]; then
 		fail "$what: exit $rc"

@@ -16,14 +16,14 @@ set -u
 # the tests run in a scratch directory: make every path absolute first
 top_srcdir=$(cd "$top_srcdir" && pwd)
 top_builddir=$(cd "$top_builddir" && pwd)
-POVRAY_FLIPAA=${POVRAY_FLIPAA:-$top_builddir/build/povray/bin/povray}
-case "$POVRAY_FLIPAA" in
+POVRAY_PATCHED=${POVRAY_PATCHED:-$top_builddir/build/povray/bin/povray}
+case "$POVRAY_PATCHED" in
 	/*) ;;
-	*) POVRAY_FLIPAA=$PWD/$POVRAY_FLIPAA ;;
+	*) POVRAY_PATCHED=$PWD/$POVRAY_PATCHED ;;
 esac
-POVRAY_DEBIAN=${POVRAY_DEBIAN:-/usr/bin/povray}
-POV_INCLUDE=${POV_INCLUDE:-/usr/share/povray-3.7/include}
-POV_SCENES=${POV_SCENES:-/usr/share/povray-3.7/scenes}
+POVRAY_STOCK=${POVRAY_STOCK:-/usr/bin/povray}
+POVRAY_INCLUDE=${POVRAY_INCLUDE:-/usr/share/povray-3.7/include}
+POVRAY_EXAMPLES=${POVRAY_EXAMPLES:-/usr/share/povray-3.7/scenes}
 TEST_SCENES=$(cd "$top_srcdir/tests/povray/scenes" && pwd)
 
 test_name=$(basename "$0" .sh)
@@ -49,9 +49,9 @@ pass() {
 }
 
 require_patched() {
-	if [ ! -x "$POVRAY_FLIPAA" ]; then
+	if [ ! -x "$POVRAY_PATCHED" ]; then
 		if [ "${FLIPAA_REQUIRE_POVRAY:-}" = 1 ]; then
-			hard_error "patched POV-Ray not found at $POVRAY_FLIPAA (make povray)"
+			hard_error "patched POV-Ray not found at $POVRAY_PATCHED (make povray)"
 		fi
 		skip "patched POV-Ray not built (make povray)"
 	fi
@@ -62,14 +62,14 @@ require_tool() {
 }
 
 require_debian_povray() {
-	[ -x "$POVRAY_DEBIAN" ] || skip "Debian's povray not installed at $POVRAY_DEBIAN"
+	[ -x "$POVRAY_STOCK" ] || skip "Debian's povray not installed at $POVRAY_STOCK"
 }
 
 # scratch directory, removed on exit
 scratch=$(mktemp -d "${TMPDIR:-/tmp}/flipaa-povray-test.XXXXXX") || hard_error "mktemp failed"
 trap 'rm -rf "$scratch"' EXIT
 cd "$scratch" || hard_error "cannot cd to $scratch"
-printf 'Library_Path=%s\n' "$POV_INCLUDE" >"$scratch/test.ini"
+printf 'Library_Path=%s\n' "$POVRAY_INCLUDE" >"$scratch/test.ini"
 POVINI=$scratch/test.ini
 export POVINI
 

@@ -24,7 +24,7 @@ scene=$TEST_SCENES/soft_slow.pov
 args="+I$scene +W320 +H240 +WT2 +FN +A +AM4 +A0.3"
 
 # shellcheck disable=SC2086
-if ! render "$POVRAY_FLIPAA" full.log $args +Ofull.png; then
+if ! render "$POVRAY_PATCHED" full.log $args +Ofull.png; then
 	hard_error "uninterrupted render failed: $(tail -n 2 full.log)"
 fi
 
@@ -44,7 +44,7 @@ interrupt() {
 	_out=int$_pass.png
 	rm -f "$_out" int$_pass.log
 	# shellcheck disable=SC2086
-	"$POVRAY_FLIPAA" -D $args +O"$_out" >int$_pass.log 2>&1 &
+	"$POVRAY_PATCHED" -D $args +O"$_out" >int$_pass.log 2>&1 &
 	_pid=$!
 	_ticks=0
 	_sent=no
@@ -102,7 +102,7 @@ interrupt() {
 		pass "pass $_pass: no output image written for the cancelled render"
 	fi
 	# shellcheck disable=SC2086
-	if ! render "$POVRAY_FLIPAA" cont$_pass.log $args +O"$_out" +C; then
+	if ! render "$POVRAY_PATCHED" cont$_pass.log $args +O"$_out" +C; then
 		fail "pass $_pass: +C after the interrupt failed: $(tail -n 2 cont$_pass.log)"
 	elif ! same_pixels "$_out" full.png; then
 		fail "pass $_pass: +C image differs from the uninterrupted render: $(idiff "$_out" full.png 2>&1 | tail -n 1)"

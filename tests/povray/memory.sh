@@ -17,7 +17,7 @@ for size in 1920x1080 4096x4096; do
 	base=
 	for m in "-A" "+A0.3 +AM2" "+A0.3 +AM4" "+A0.3 +AM4 +ATfixed"; do
 		# shellcheck disable=SC2086
-		if ! /usr/bin/time -f %M -o rss.txt "$POVRAY_FLIPAA" +I"$scene" +W$w +H$h $m -D +FN +Oo.png +WT2 >render.log 2>&1; then
+		if ! /usr/bin/time -f %M -o rss.txt "$POVRAY_PATCHED" +I"$scene" +W$w +H$h $m -D +FN +Oo.png +WT2 >render.log 2>&1; then
 			fail "$size $m: render failed: $(tail -n 1 render.log)"
 			continue
 		fi

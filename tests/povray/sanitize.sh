@@ -152,7 +152,7 @@ asan_run() { # NAME ARGS...
 		timeout 1800 "$POVRAY_ASAN" -D "$@" >"logs/$_name.out" 2>&1
 }
 
-examples=${POV_SCENES}
+examples=${POVRAY_EXAMPLES}
 manifest=$top_srcdir/povray-scenes/manifest
 asan_ours=0
 asan_stock=0

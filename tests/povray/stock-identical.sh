@@ -9,7 +9,7 @@ require_tool idiff "openimageio-tools"
 
 scenes="$TEST_SCENES/edges.pov"
 for s in objects/primitiv.pov objects/isosurfaces.pov lights/spotlite.pov; do
-	[ -f "$POV_SCENES/$s" ] && scenes="$scenes $POV_SCENES/$s"
+	[ -f "$POVRAY_EXAMPLES/$s" ] && scenes="$scenes $POVRAY_EXAMPLES/$s"
 done
 
 n=0
@@ -18,10 +18,10 @@ for scene in $scenes; do
 	for aa in "-A" "+A0.3 +AM0" "+A0.3 +AM1 +R2" "+A0.3 +AM2" "+A0.1 +AM2 +R2 -J"; do
 		tag=$name$(echo "$aa" | tr -d ' +.-')
 		# shellcheck disable=SC2086
-		render "$POVRAY_DEBIAN" "$tag.debian.log" +I"$scene" +W80 +H60 +FN +O"$tag.debian.png" $aa ||
+		render "$POVRAY_STOCK" "$tag.debian.log" +I"$scene" +W80 +H60 +FN +O"$tag.debian.png" $aa ||
 			{ fail "$tag: Debian's povray failed"; continue; }
 		# shellcheck disable=SC2086
-		render "$POVRAY_FLIPAA" "$tag.flipaa.log" +I"$scene" +W80 +H60 +FN +O"$tag.flipaa.png" $aa ||
+		render "$POVRAY_PATCHED" "$tag.flipaa.log" +I"$scene" +W80 +H60 +FN +O"$tag.flipaa.png" $aa ||
 			{ fail "$tag: patched povray failed"; sed -n '$p' "$tag.flipaa.log"; continue; }
 		if same_pixels "$tag.debian.png" "$tag.flipaa.png"; then
 			pass "$name $aa identical"

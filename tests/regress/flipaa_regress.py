@@ -46,7 +46,7 @@ SCENES_DIR = os.path.join(TOP_SRCDIR, "povray-scenes")
 MANIFEST = os.path.join(SCENES_DIR, "manifest")
 EXAMPLES_DIR = os.environ.get("POVRAY_EXAMPLES", "/usr/share/povray-3.7/scenes")
 INCLUDE_DIR = os.environ.get("POVRAY_INCLUDE", "/usr/share/povray-3.7/include")
-STOCK_POVRAY = os.environ.get("POVRAY_STOCK") or "/usr/bin/povray"
+POVRAY_STOCK = os.environ.get("POVRAY_STOCK") or "/usr/bin/povray"
 
 # Settings of every render (after the scene's own manifest options):
 # fixed clock/frame, no display, no pause, no stray ini (see run_povray).
@@ -60,7 +60,9 @@ REF_FORMAT = "1"
 
 
 def default_povray():
-    return os.environ.get("POVRAY") or STOCK_POVRAY
+    """env POVRAY_PATCHED if that binary exists, else POVRAY_STOCK."""
+    p = os.environ.get("POVRAY_PATCHED")
+    return p if p and os.path.exists(p) else POVRAY_STOCK
 
 
 def cache_dir():
