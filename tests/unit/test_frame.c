@@ -572,12 +572,14 @@ static void bad_input(void)
 }
 
 /* ---- allocation failure and abort ---------------------------------------- */
-typedef struct failing { int left, live; } failing;
+/* fails every allocation from the (left + 1)-th on; counts calls and live blocks */
+typedef struct failing { int left, live, calls; } failing;
 
 static void *fail_alloc(void *opaque, size_t size)
 {
 	failing *fl = (failing *)opaque;
 	void *p;
+	fl->calls++;
 	if (fl->left-- <= 0)
 		return NULL;
 	p = malloc(size);
@@ -603,24 +605,70 @@ static int abort_after(const flipaa_trace_args *a)
 	return --*left < 0;
 }
 
+/* one 16x16 tile of the high preset (refinement and escalation packets
+ * after the primary ones) whose trace aborts after `left` packets; the
+ * frame-mode presample pass runs to the end first.  Returns the tile
+ * call's status; *packets gets the packets the tile handed out. */
+static flipaa_status abort_tile(flipaa_threshold_mode mode, int left, float *img, uint8_t *counts, uint64_t *packets)
+{
+	flipaa_config cfg;
+	flipaa_frame *f;
+	flipaa_rect all = { 0, 0, 16, 16 };
+	flipaa_stats st = { 0 };
+	int never = 1 << 30;
+	flipaa_status s;
+	flipaa_config_preset(&cfg, FLIPAA_PRESET_HIGH);
+	cfg.threshold_mode = mode;
+	cfg.threshold_fixed = 0.0;
+	CHECK_STATUS(flipaa_frame_create(&cfg, 16, 16, NULL, &f), FLIPAA_OK);
+	if (mode == FLIPAA_THRESHOLD_FRAME) {
+		CHECK_STATUS(flipaa_presample(f, &all, abort_after, &never, NULL), FLIPAA_OK);
+		CHECK_STATUS(flipaa_frame_finish_presample(f), FLIPAA_OK);
+	}
+	s = flipaa_render_tile(f, &all, abort_after, &left, img, 16 * 5, counts, 16, &st);
+	*packets = st.packets;
+	flipaa_frame_destroy(f);
+	return s;
+}
+
 static void faults(void)
 {
 	int mode, n;
-	for (mode = 0; mode < 3; mode++)
-		for (n = 0; n < 6; n++) {
-			flipaa_config cfg;
-			failing fl = { n, 0 };
-			float img[16 * 16 * 5];
+	/* every allocation a render makes is needed: with the n-th of the
+	 * `calls` allocations of a full render failing, the render returns
+	 * NOMEM (a kernel that bypassed the allocator would return OK at
+	 * n = 0); with none failing it returns OK; nothing leaks either way */
+	for (mode = 0; mode < 3; mode++) {
+		flipaa_config cfg;
+		float img[16 * 16 * 5];
+		failing all = { 1 << 30, 0, 0 };
+		flipaa_config_preset(&cfg, FLIPAA_PRESET_FAST);
+		cfg.threshold_mode = (flipaa_threshold_mode)mode;
+		cfg.allocator.alloc = fail_alloc;
+		cfg.allocator.free = fail_free;
+		cfg.allocator.opaque = &all;
+		CHECK_STATUS(tu_render(&cfg, 16, 16, NULL, 8, 8, tu_trace, &(tu_scene){ 0, 3 }, img, NULL, NULL, NULL), FLIPAA_OK);
+		CHECK(all.live == 0);
+		CHECK(all.calls > 0);
+		for (n = 0; n <= all.calls; n++) {
+			failing fl = { n, 0, 0 };
 			flipaa_status st;
-			flipaa_config_preset(&cfg, FLIPAA_PRESET_FAST);
-			cfg.threshold_mode = (flipaa_threshold_mode)mode;
-			cfg.allocator.alloc = fail_alloc;
-			cfg.allocator.free = fail_free;
 			cfg.allocator.opaque = &fl;
 			st = tu_render(&cfg, 16, 16, NULL, 8, 8, tu_trace, &(tu_scene){ 0, 3 }, img, NULL, NULL, NULL);
-			CHECK(st == FLIPAA_OK || st == FLIPAA_ERROR_NOMEM);
+			if (st != (n < all.calls ? FLIPAA_ERROR_NOMEM : FLIPAA_OK)) {
+				if (n < all.calls)
+					fprintf(stderr, "mode %d: allocation %d of %d failing: render returned %s\n", mode,
+					        n + 1, all.calls, flipaa_status_string(st));
+				else
+					fprintf(stderr, "mode %d: no allocation failing: render returned %s\n", mode,
+					        flipaa_status_string(st));
+				tu_failures++;
+			}
 			CHECK(fl.live == 0);   /* nothing leaks on any failure path */
 		}
+		printf("faults: mode %d: each of the %d allocations failed in turn\n", mode, all.calls);
+	}
+	/* an abort during the presample pass or the one-pass tiles */
 	for (mode = 0; mode < 3; mode++)
 		for (n = 0; n < 40; n += 7) {
 			flipaa_config cfg;
@@ -633,6 +681,34 @@ static void faults(void)
 			st = tu_render(&cfg, 16, 16, NULL, 8, 8, abort_after, &left, img, NULL, NULL, NULL);
 			CHECK(st == FLIPAA_ERROR_ABORTED);
 		}
+	/* an aborted tile call writes nothing to out or counts, wherever its
+	 * packets stop (primary, refinement, escalation) */
+	for (mode = 0; mode < 3; mode++) {
+		static float img[16 * 16 * 5], sentinel[16 * 16 * 5];
+		uint8_t counts[16 * 16];
+		uint64_t packets, total;
+		int aborted = 0;
+		memset(sentinel, 0x7d, sizeof sentinel);
+		CHECK_STATUS(abort_tile((flipaa_threshold_mode)mode, 1 << 30, img, counts, &total), FLIPAA_OK);
+		CHECK(total > 0);
+		for (n = 0; n < (int)total; n++) {
+			flipaa_status st;
+			memcpy(img, sentinel, sizeof img);
+			memset(counts, 0x7d, sizeof counts);
+			st = abort_tile((flipaa_threshold_mode)mode, n, img, counts, &packets);
+			if (st != FLIPAA_ERROR_ABORTED || memcmp(img, sentinel, sizeof img) ||
+			    memcmp(counts, sentinel, sizeof counts)) {
+				fprintf(stderr, "mode %d, abort after %d of %d packets: %s, %s\n", mode, n, (int)total,
+				        flipaa_status_string(st),
+				        memcmp(img, sentinel, sizeof img) || memcmp(counts, sentinel, sizeof counts)
+				                ? "output written" : "nothing written");
+				tu_failures++;
+			} else
+				aborted++;
+		}
+		CHECK(aborted == (int)total);
+		printf("faults: mode %d: the tile aborted after each of its %d packets, nothing written\n", mode, aborted);
+	}
 }
 
 /* ---- statistics and the sample-count map agree ---------------------------- */
