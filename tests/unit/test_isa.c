@@ -7,7 +7,8 @@
  * Two levels: the per-ISA kernels on painted inputs (every size 0..37, so
  * the vector bodies and the scalar tails both run; encoded values at 0 and
  * 65535; colours NaN, +-Inf, 1e30, negative, denormal, -0), and whole frames
- * of every preset rendered with each ISA.
+ * of every preset (as shipped and with every flag on) and threshold mode
+ * rendered with each ISA.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "testutil.h"
@@ -90,32 +91,55 @@ static void kernel_level(const fa_kernels *ref, const fa_kernels *k)
 			}
 }
 
+/* Whole frames: each preset as shipped (for high that is whole-pixel
+ * escalation, for fast per-quadrant) and with every flag on, in every
+ * threshold mode and transmit setting; scalar and `isa` must give
+ * the same image, counts, threshold and statistics.  Each shipped preset
+ * must refine, and escalate where it has a second level, or the
+ * comparison would not reach those paths. */
 static void frame_level(flipaa_isa isa)
 {
 	const int w = 45, h = 33;
-	int preset, tr;
+	int preset, all_flags, mode, tr;
 	tu_scene sc = { 1, 4.0 };
 	for (preset = 0; preset < FLIPAA_PRESET_COUNT; preset++)
-		for (tr = 0; tr < 2; tr++) {
-			flipaa_config cfg;
-			float *a = malloc((size_t)w * h * 5 * 4), *b = malloc((size_t)w * h * 5 * 4);
-			uint8_t ca[45 * 33], cb[45 * 33];
-			double ta, tb;
-			flipaa_stats sa = { 0 }, sb = { 0 };
-			flipaa_config_preset(&cfg, (flipaa_preset)preset);
-			cfg.use_transmit = tr;
-			cfg.flags = FLIPAA_FLAGS_ALL;
-			cfg.isa = FLIPAA_ISA_SCALAR;
-			CHECK_STATUS(tu_render(&cfg, w, h, NULL, 16, 8, tu_trace, &sc, a, ca, &sa, &ta), FLIPAA_OK);
-			cfg.isa = isa;
-			CHECK_STATUS(tu_render(&cfg, w, h, NULL, 16, 8, tu_trace, &sc, b, cb, &sb, &tb), FLIPAA_OK);
-			if (memcmp(a, b, (size_t)w * h * 5 * 4) || memcmp(ca, cb, sizeof ca) || memcmp(&ta, &tb, sizeof ta) ||
-			    memcmp(&sa, &sb, sizeof sa)) {
-				fprintf(stderr, "isa %d frame differs: preset %d transmit %d\n", (int)isa, preset, tr);
+		for (all_flags = 0; all_flags < 2; all_flags++) {
+			uint64_t refined = 0, escalated = 0;
+			flipaa_config shipped;
+			flipaa_config_preset(&shipped, (flipaa_preset)preset);
+			for (mode = 0; mode < 3; mode++)
+				for (tr = 0; tr < 2; tr++) {
+					flipaa_config cfg = shipped;
+					float *a = malloc((size_t)w * h * 5 * 4), *b = malloc((size_t)w * h * 5 * 4);
+					uint8_t ca[45 * 33], cb[45 * 33];
+					double ta, tb;
+					flipaa_stats sa = { 0 }, sb = { 0 };
+					cfg.threshold_mode = (flipaa_threshold_mode)mode;
+					cfg.use_transmit = tr;
+					if (all_flags)
+						cfg.flags = FLIPAA_FLAGS_ALL;
+					cfg.isa = FLIPAA_ISA_SCALAR;
+					CHECK_STATUS(tu_render(&cfg, w, h, NULL, 16, 8, tu_trace, &sc, a, ca, &sa, &ta), FLIPAA_OK);
+					cfg.isa = isa;
+					CHECK_STATUS(tu_render(&cfg, w, h, NULL, 16, 8, tu_trace, &sc, b, cb, &sb, &tb), FLIPAA_OK);
+					if (memcmp(a, b, (size_t)w * h * 5 * 4) || memcmp(ca, cb, sizeof ca) ||
+					    memcmp(&ta, &tb, sizeof ta) || memcmp(&sa, &sb, sizeof sa)) {
+						fprintf(stderr, "isa %s frame differs: preset %s%s, mode %d, transmit %d\n",
+						        isa == FLIPAA_ISA_SSE2 ? "sse2" : "sse4.1", flipaa_preset_name((flipaa_preset)preset),
+						        all_flags ? " + every flag" : "", mode, tr);
+						tu_failures++;
+					}
+					refined += sa.pixels_refined;
+					escalated += sa.pixels_escalated;
+					free(a);
+					free(b);
+				}
+			if (refined == 0 || (shipped.escalate != FLIPAA_REFINE_NONE && escalated == 0)) {
+				fprintf(stderr, "preset %s%s: %llu pixels refined, %llu escalated: the comparison misses a path\n",
+				        flipaa_preset_name((flipaa_preset)preset), all_flags ? " + every flag" : "",
+				        (unsigned long long)refined, (unsigned long long)escalated);
 				tu_failures++;
 			}
-			free(a);
-			free(b);
 		}
 }
 
