@@ -34,7 +34,9 @@ fsize=${FIELD_SIZE:-80 60}
 fields=$srcdir/tests/data/fields
 scenes="zoneplate siemens lines checker shadow highlights ramp flat"
 committed="Checkered_plane shadows bwstripe"
-anchors_paper="--method noaa --method grid10 --method rooks8 --method paper-tri --method paper-quad"
+# the floors hold libflipaa's output: every preset (the anchors are the
+# harness's own renders, checked by test-harness-selfcheck.sh)
+floor_methods="--method paper-tri --method paper-quad --method fast --method high"
 mkdir -p "$cache" || exit 1
 
 if [ $floors = yes ]; then
@@ -49,11 +51,11 @@ if [ $floors = yes ]; then
 	}
 	echo "# analytic (test-analytic-floors.sh)"
 	for s in $scenes; do
-		"$bin" --scene "$s" --size 80x60 --cache "$cache" --format kv $anchors_paper | to_floors
+		"$bin" --scene "$s" --size 80x60 --cache "$cache" --format kv $floor_methods | to_floors
 	done
 	echo "# fields (test-field-floors.sh)"
 	for f in $committed; do
-		"$bin" --field "$fields/$f-80x60-s8.exr" --scale 8 --format kv $anchors_paper | to_floors
+		"$bin" --field "$fields/$f-80x60-s8.exr" --scale 8 --format kv $floor_methods | to_floors
 	done
 	exit 0
 fi
