@@ -7,7 +7,8 @@
 #     "Render cancelled by user"; it does not crash (no exit > 128);
 #   - it writes no output image (POV-Ray 3.7 writes the image only when the
 #     render completes), so there is never a truncated or corrupt picture,
-#     and it keeps the render state file for +C;
+#     and it keeps the render state file for +C (OUTPUT.pov-state beside
+#     the image, not empty);
 #   - the same command with +C finishes (exit 0) and its image has exactly
 #     the pixels of an uninterrupted render (frame threshold mode: the
 #     presample pass is redone over the whole frame, so the threshold and
@@ -42,7 +43,8 @@ progress() {
 interrupt() {
 	_pass=$1
 	_out=int$_pass.png
-	rm -f "$_out" int$_pass.log
+	_state=int$_pass.pov-state
+	rm -f "$_out" "$_state" int$_pass.log
 	# shellcheck disable=SC2086
 	"$POVRAY_PATCHED" -D $args +O"$_out" >int$_pass.log 2>&1 &
 	_pid=$!
@@ -93,13 +95,14 @@ interrupt() {
 		fail "pass $_pass: the last progress line is from pass $1"
 	fi
 	if [ -e "$_out" ]; then
-		if iinfo "$_out" >/dev/null 2>&1; then
-			pass "pass $_pass: the output image left behind is readable"
-		else
-			fail "pass $_pass: a corrupt output image was left behind"
-		fi
+		fail "pass $_pass: the cancelled render left an image behind ($(iinfo "$_out" 2>&1 | head -n 1))"
 	else
 		pass "pass $_pass: no output image written for the cancelled render"
+	fi
+	if [ -s "$_state" ]; then
+		pass "pass $_pass: state file $_state kept ($(wc -c <"$_state") bytes)"
+	else
+		fail "pass $_pass: no state file $_state after the cancelled render (files: $(ls | tr "\n" " "))"
 	fi
 	# shellcheck disable=SC2086
 	if ! render "$POVRAY_PATCHED" cont$_pass.log $args +O"$_out" +C; then
