@@ -43,13 +43,20 @@ done
 
 # the kernel must actually have refined something, or the checks above
 # would hold for any method
-if grep -q "Refined: *0 " fast-frame-wt1-bs32.log; then
-	fail "fast frame: no pixel refined, the scene does not exercise +AM4"
+refined=$(sed -n 's/.*Refined: *\([0-9][0-9]*\).*/\1/p' fast-frame-wt1-bs32.log | head -n 1)
+if [ "${refined:-0}" -eq 0 ]; then
+	fail "fast frame: no pixel refined (Refined: '${refined}'), the scene does not exercise +AM4"
 fi
-# and +AM4 must differ from no anti-aliasing
-render "$POVRAY_PATCHED" noaa.log +I"$scene" +W$W +H$H +FN +Onoaa.png -A
-if same_pixels noaa.png fast-frame-wt1-bs32.png; then
+# and +AM4 must differ from no anti-aliasing (both renders must have
+# worked, or a failed one would pass as "differs")
+if ! render "$POVRAY_PATCHED" noaa.log +I"$scene" +W$W +H$H +FN +Onoaa.png -A; then
+	fail "no-AA render failed: $(tail -n 1 noaa.log)"
+elif [ ! -s noaa.png ] || [ ! -s fast-frame-wt1-bs32.png ]; then
+	fail "no image to compare: noaa.png or fast-frame-wt1-bs32.png missing"
+elif same_pixels noaa.png fast-frame-wt1-bs32.png; then
 	fail "+AM4 image equals the image without anti-aliasing"
+else
+	pass "+AM4 differs from no anti-aliasing"
 fi
 
 # full render vs four stitched strips (+SR/+ER), fixed threshold, each
