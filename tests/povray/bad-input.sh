@@ -5,6 +5,8 @@
 
 require_patched
 require_tool iinfo "openimageio-tools"
+require_tool oiiotool "openimageio-tools"
+require_tool idiff "openimageio-tools"
 
 scene=$TEST_SCENES/edges.pov
 
@@ -70,12 +72,49 @@ for size in 1x1 1x7 7x1 2x1 3x3 33x17 5x64; do
 	done
 done
 
-# a partial render of a single pixel in the middle of the image
-if render "$POVRAY_PATCHED" one.log +I"$scene" +W33 +H17 +FN +Oone.png +A +AM4 +SC17 +EC17 +SR9 +ER9; then
-	pass "1-pixel render area"
-else
-	fail "1-pixel render area: exit $? $(tail -n 1 one.log)"
+# a partial render of a single pixel in the middle of the image: POV-Ray
+# writes the whole 33x17 frame, black but for pixel (16, 8).  With the fixed
+# threshold (independent of the render area) that pixel must be the full
+# render's, which is not black; in frame mode the window's own mean sets
+# the threshold, so there only the size and the black rest are checked.
+# pixel FILE OUT: pixel (16, 8) of FILE as a 1x1 image OUT
+pixel() {
+	oiiotool "$1" --cut 1x1+16+8 -d uint8 -o "$2"
+}
+oiiotool --create 1x1 3 -d uint8 -o black.png || hard_error "oiiotool cannot create an image"
+if ! render "$POVRAY_PATCHED" onefull.log +I"$scene" +W33 +H17 +FN +Oonefull.png +A +AM4 +ATfixed; then
+	fail "33x17 +ATfixed full render: exit $? $(tail -n 1 onefull.log)"
 fi
+for mode in fixed frame; do
+	one=one-$mode
+	if ! render "$POVRAY_PATCHED" $one.log +I"$scene" +W33 +H17 +FN +O$one.png +A +AM4 +AT$mode +SC17 +EC17 +SR9 +ER9; then
+		fail "1-pixel render area, $mode: exit $? $(tail -n 1 $one.log)"
+		continue
+	fi
+	if [ ! -s $one.png ]; then
+		fail "1-pixel render area, $mode: exit 0 but no image"
+		continue
+	fi
+	got=$(image_size $one.png)
+	[ "$got" = "33 17" ] || fail "1-pixel render area, $mode: image is '$got', expected 33 17"
+	pixel $one.png $one-px.png &&
+		oiiotool $one-px.png --create 33x17 3 --paste +16+8 -d uint8 -o $one-only.png
+	if same_pixels $one.png $one-only.png; then
+		pass "1-pixel render area, $mode: 33x17, black but for pixel (16, 8)"
+	else
+		fail "1-pixel render area, $mode: pixels outside (16, 8) written: $(idiff $one.png $one-only.png 2>&1 | tail -n 2 | head -n 1)"
+	fi
+	if [ "$mode" = fixed ]; then
+		pixel onefull.png full-px.png
+		if same_pixels full-px.png black.png; then
+			fail "1-pixel render area: pixel (16, 8) of the full render is black, the check below would prove nothing"
+		elif same_pixels $one-px.png full-px.png; then
+			pass "1-pixel render area, fixed: pixel (16, 8) equals the full render's"
+		else
+			fail "1-pixel render area, fixed: pixel (16, 8) differs from the full render's: $(idiff $one-px.png full-px.png 2>&1 | grep 'Max error')"
+		fi
+	fi
+done
 
 # a scene with a parse error and a missing scene file: POV-Ray's own
 # message, a nonzero exit, no crash and no image
