@@ -287,6 +287,7 @@ def run_povray(povray, scene, args, width, height, out, threads=2, depth=8, time
             raise RenderError("povray failed (rc %d): %s\n%s" % (r.returncode, " ".join(cmd), tail))
     st = parse_stats(text)
     st["cmd"] = cmd
+    st["log"] = text
     st["width"], st["height"] = width, height
     if st["pixels"] is not None:
         st["rays_per_pixel"] = (st["pixels"] + st["samples"]) / float(width * height)
