@@ -1,17 +1,24 @@
 #!/bin/sh
 # Peak resident memory of the patched POV-Ray with +AM4 (frame and fixed
 # threshold modes) against +AM0 and +AM2 on the flat scene, at 1920x1080 and
-# 4096x4096.  A measurement, not a test: `make check-memory` prints the
-# table; nothing is asserted except that every render succeeds.
+# 4096x4096 (MEMORY_SIZES overrides the list).  `make check-memory` prints
+# the table and holds +AM4 to the bound flipaa.h states: over +AM0's peak,
+# +AM4 may add its frame store (FLIPTRI, the default presets' pattern: 40
+# bytes per pixel in frame mode, 32 per unique sample; none in the one-pass
+# fixed mode) plus SLACK_MB for what is not per pixel of the frame (the
+# per-thread tile scratch, about 22 bytes per pixel of a 32x32 render block
+# and 150 per column, the allocator's and the measurement's granularity).
 . "${top_srcdir:-$(dirname "$0")/../..}/tests/povray/common.sh"
 
 require_patched
 [ -x /usr/bin/time ] || skip "GNU time (/usr/bin/time) is not installed"
 
 scene=$top_srcdir/povray-scenes/own/flat.pov
+STORE_BYTES_PER_PIXEL=40
+SLACK_MB=16
 
-printf '%-10s %-22s %12s %8s\n' size method "peak RSS MB" "x +AM0"
-for size in 1920x1080 4096x4096; do
+printf '%-10s %-22s %12s %8s %12s\n' size method "peak RSS MB" "x +AM0" "bound MB"
+for size in ${MEMORY_SIZES:-1920x1080 4096x4096}; do
 	w=${size%x*}
 	h=${size#*x}
 	base=
@@ -23,7 +30,22 @@ for size in 1920x1080 4096x4096; do
 		fi
 		kb=$(tail -n 1 rss.txt)
 		[ -n "$base" ] || base=$kb
-		awk -v s="$size" -v m="$m" -v kb="$kb" -v b="$base" 'BEGIN { printf "%-10s %-22s %12.1f %8.2f\n", s, m, kb / 1024.0, kb / b }'
+		# the bound in KB over +AM0's peak, for the +AM4 rows
+		case "$m" in
+			*AM4*ATfixed) store=0 ;;
+			*AM4*) store=$((w * h * STORE_BYTES_PER_PIXEL)) ;;
+			*) store= ;;
+		esac
+		if [ -n "$store" ]; then
+			bound=$((base + (store + SLACK_MB * 1024 * 1024) / 1024))
+		else
+			bound=
+		fi
+		awk -v s="$size" -v m="$m" -v kb="$kb" -v b="$base" -v bd="$bound" 'BEGIN {
+			printf "%-10s %-22s %12.1f %8.2f %12s\n", s, m, kb / 1024.0, kb / b, bd == "" ? "-" : sprintf("%.1f", bd / 1024.0) }'
+		if [ -n "$bound" ] && [ "$kb" -gt "$bound" ]; then
+			fail "$size $m: peak RSS $((kb / 1024)) MB over the bound $((bound / 1024)) MB (+AM0 $((base / 1024)) MB + $((store / 1048576)) MB frame store + $SLACK_MB MB)"
+		fi
 	done
 done
 finish
