@@ -130,6 +130,7 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 	cfg->gamma = 2.5;
 	cfg->jitter = 0.0;
 	cfg->flags = 0;
+	cfg->tree_depth = 2;
 	cfg->isa = FLIPAA_ISA_AUTO;
 	switch (preset) {
 	case FLIPAA_PRESET_PAPER_TRI:
@@ -184,7 +185,7 @@ flipaa_status flipaa_config_check(const flipaa_config *cfg)
 	if (!cfg)
 		return FLIPAA_ERROR_NULL;
 	if ((unsigned)cfg->primary > FLIPAA_PRIMARY_FLIPQUAD ||
-	    (unsigned)cfg->refine > FLIPAA_REFINE_NROOKS16 ||
+	    (unsigned)cfg->refine > FLIPAA_REFINE_TREE ||
 	    (unsigned)cfg->escalate > FLIPAA_REFINE_NROOKS16 ||
 	    (unsigned)cfg->threshold_mode >= FLIPAA_THRESHOLD_MODE_COUNT ||
 	    (unsigned)cfg->isa >= FLIPAA_ISA_COUNT ||
@@ -195,6 +196,12 @@ flipaa_status flipaa_config_check(const flipaa_config *cfg)
 	    (cfg->refine == FLIPAA_REFINE_NONE || cfg->escalate == cfg->refine))
 		return FLIPAA_ERROR_OPTION;
 	if ((cfg->allocator.alloc == NULL) != (cfg->allocator.free == NULL))
+		return FLIPAA_ERROR_OPTION;
+	/* the tree starts from FLIPTRI's half-pixel points and is its own
+	 * escalation; its depth names the finest cell, 1/2^depth px */
+	if (cfg->refine == FLIPAA_REFINE_TREE &&
+	    (cfg->primary != FLIPAA_PRIMARY_FLIPTRI || cfg->escalate != FLIPAA_REFINE_NONE ||
+	     cfg->tree_depth < 1 || cfg->tree_depth > FLIPAA_TREE_MAX_DEPTH))
 		return FLIPAA_ERROR_OPTION;
 	if (!(cfg->threshold_scale > 0.0 && cfg->threshold_scale <= 1000.0) ||
 	    !(cfg->escalate_scale > 0.0 && cfg->escalate_scale <= 1000.0) ||

@@ -135,6 +135,9 @@ extern "C" {
 /** Largest accepted image width or height. */
 #define FLIPAA_MAX_DIM 65536
 
+/** Deepest FLIPAA_REFINE_TREE level: cells of 1/2^FLIPAA_TREE_MAX_DEPTH px. */
+#define FLIPAA_TREE_MAX_DEPTH 4
+
 /** Bytes of frame store per unique primary sample (see "Memory"). */
 #define FLIPAA_SAMPLE_BYTES 32
 
@@ -183,7 +186,12 @@ typedef enum flipaa_primary {
 typedef enum flipaa_refine {
 	FLIPAA_REFINE_NONE     = 0,
 	FLIPAA_REFINE_RGSS4    = 1,   /* 4 rotated-grid samples, one packet */
-	FLIPAA_REFINE_NROOKS16 = 2    /* 16 N-rooks samples, four packets */
+	FLIPAA_REFINE_NROOKS16 = 2,   /* 16 N-rooks samples, four packets */
+	FLIPAA_REFINE_TREE     = 3    /* hierarchical: the pixel's quadrants on a
+	                                 lattice shared with its neighbours, then
+	                                 sub-cells where their corners still
+	                                 differ, to tree_depth (FLIPTRI only;
+	                                 escalate must be NONE) */
 } flipaa_refine;
 
 /** Gradients and thresholds are in gradient units: the sum of the encoded
@@ -207,7 +215,13 @@ typedef enum flipaa_threshold_mode {
                                       of the escalation pattern, and a refined
                                       pixel is the mean of its quadrants'
                                       means (a stratified box filter) */
-#define FLIPAA_FLAGS_ALL      0x5u
+#define FLIPAA_FLAG_NOISE     0x8u /* FLIPAA_REFINE_TREE: a cell whose four
+                                      sub-cells all still differ is treated
+                                      as noise or texture and not divided
+                                      further (an edge crosses at most three);
+                                      without the tree it does nothing, as
+                                      FLIPAA_FLAG_QUADRANTS does with it */
+#define FLIPAA_FLAGS_ALL      0xdu
 
 /** Instruction sets of the kernels; names "auto", "scalar", "sse2",
  *  "sse41" (flipaa_isa_name). */
@@ -261,8 +275,13 @@ typedef struct flipaa_config {
 	                                  both groups are centred on the pixel, so
 	                                  any weight keeps the image in place) */
 	double escalate_scale;         /* escalate when a refined pixel's sample
-	                                  range exceeds escalate_scale x threshold;
+	                                  range exceeds escalate_scale x threshold
+	                                  (FLIPAA_REFINE_TREE: divide a cell whose
+	                                  corners differ by more);
 	                                  0 < escalate_scale <= 1000 */
+	int tree_depth;                /* FLIPAA_REFINE_TREE: the finest cell is
+	                                  1/2^tree_depth px, 1..4 (POV-Ray: +R
+	                                  minus 1, as method 2's finest grid) */
 	int use_transmit;              /* nonzero: transmit takes part (POV-Ray +UA) */
 	double gamma;                  /* encoding exponent for detection, like
 	                                  POV-Ray's Antialias_Gamma; 0.1..10 */

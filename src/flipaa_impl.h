@@ -289,6 +289,9 @@ typedef struct fa_refined {
 	float weight;     /* their total weight */
 	int samples;      /* finite refinement samples (the sample-count map) */
 	int escalated;    /* nonzero if a second level was traced */
+	int own_primaries;/* nonzero: sum and weight include the primary samples
+	                     with their own weights (the tile adds them with 0)
+	                     and samples counts every point of the pixel */
 } fa_refined;
 
 /* A refinement strategy: trace the extra samples of one refined pixel
@@ -296,13 +299,27 @@ typedef struct fa_refined {
  * Strategies must be deterministic functions of the pixel, the frame and
  * the traced colours (never of the tile or thread), so images stay
  * independent of the tiling. */
-typedef flipaa_status (*fa_refine_fn)(const flipaa_frame *fr, const fa_tracer *tr,
+typedef flipaa_status (*fa_refine_fn)(const flipaa_frame *fr, const fa_tracer *tr, void *call,
                                       const fa_pixel *px, fa_refined *out);
+/* Optional per-call state of a strategy (`call` above): made at the start of
+ * a tile call, freed at its end, never shared between calls. */
+typedef flipaa_status (*fa_call_begin_fn)(const flipaa_frame *fr, void **call);
+typedef void (*fa_call_end_fn)(const flipaa_frame *fr, void *call);
 
 struct fa_refiner {
 	const char *name;
 	fa_refine_fn refine;
+	fa_call_begin_fn begin;   /* NULL: no per-call state */
+	fa_call_end_fn end;
 };
+
+/* ---- refine_tree.c: hierarchical refinement (FLIPAA_REFINE_TREE) -------- */
+/* Points of the tree lattice are named by global lattice coordinates: pixel
+ * i spans X = FA_TREE_RES * i .. FA_TREE_RES * (i + 1), so the trace
+ * position is x = X / FA_TREE_RES - 0.5.  Points on pixel edges and corners
+ * are therefore the same point for every pixel that has them. */
+#define FA_TREE_RES (1 << FLIPAA_TREE_MAX_DEPTH)
+extern const fa_refiner fa_refiner_tree;
 
 /* The strategy a configuration asks for, chosen once by flipaa_frame_create;
  * NULL when cfg->refine is NONE (nothing is refined). */

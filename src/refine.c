@@ -13,8 +13,10 @@
  * strategy: write its fa_refine_fn here, give it a fa_refiner, and let
  * fa_select_refiner return it for the configuration that asks for it.
  *
- * Both strategies trace the first level (cfg.refine) in full.  They differ
- * in the second level (cfg.escalate):
+ * The hierarchical strategy (FLIPAA_REFINE_TREE) has a file of its own,
+ * refine_tree.c, and per-call state (the points a tile call has traced).
+ * The two here trace the first level (cfg.refine) in full and differ in
+ * the second level (cfg.escalate):
  *   whole      the whole escalation pattern when the range of all the
  *              pixel's finite samples exceeds the escalation threshold;
  *              every sample weighs 1.
@@ -96,7 +98,7 @@ static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, in
 	return FLIPAA_OK;
 }
 
-static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr,
+static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, void *call,
                                   const fa_pixel *px, fa_refined *out)
 {
 	const flipaa_config *cfg = &fr->cfg;
@@ -104,6 +106,7 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr,
 	fa_whole w;
 	flipaa_status st;
 	int ch;
+	(void)call; /* stateless */
 	w.samples = 0;
 	w.have_range = px->have_range;
 	memcpy(w.lo, px->lo, sizeof w.lo);
@@ -248,7 +251,7 @@ static void combine_quadrants(const fa_quad_sums *qs, fa_refined *out)
 	out->samples = qs->samples;
 }
 
-static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *tr,
+static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *tr, void *call,
                                       const fa_pixel *px, fa_refined *out)
 {
 	const flipaa_config *cfg = &fr->cfg;
@@ -257,6 +260,7 @@ static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *t
 	fa_quad_sums qs;
 	flipaa_status st;
 	int nfirst, nsecond;
+	(void)call; /* stateless */
 	memset(&qs, 0, sizeof qs);
 	out->escalated = 0;
 	st = quadrant_level(fr, tr, px->i, px->j, cfg->refine, 1, lay->quad1, FA_QUADRANTS_ALL,
@@ -280,13 +284,15 @@ static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *t
 /* ------------------------------------------------------------------------- */
 /* Choice                                                                    */
 /* ------------------------------------------------------------------------- */
-static const fa_refiner refiner_whole = { "whole", refine_whole };
-static const fa_refiner refiner_quadrants = { "quadrants", refine_quadrants };
+static const fa_refiner refiner_whole = { "whole", refine_whole, NULL, NULL };
+static const fa_refiner refiner_quadrants = { "quadrants", refine_quadrants, NULL, NULL };
 
 const fa_refiner *fa_select_refiner(const flipaa_config *cfg)
 {
 	if (cfg->refine == FLIPAA_REFINE_NONE)
 		return NULL;
+	if (cfg->refine == FLIPAA_REFINE_TREE)
+		return &fa_refiner_tree;
 	if (cfg->flags & FLIPAA_FLAG_QUADRANTS)
 		return &refiner_quadrants;
 	return &refiner_whole;

@@ -75,7 +75,7 @@ static void gather_pixel(const flipaa_frame *fr, const fa_store *st, int x, int 
 /* Row j of the tile: gather, refine where the decisions say so, weigh and
  * resolve into the staged output. */
 static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, const fa_tile_plan *pl,
-                                int j, const fa_tracer *tr, fa_scratch *sc, int want_counts)
+                                int j, const fa_tracer *tr, void *call, fa_scratch *sc, int want_counts)
 {
 	const flipaa_rect *tile = &pl->tile;
 	int tw = tile->x1 - tile->x0, dw = pl->decide.x1 - pl->decide.x0, p, k = 0, ch;
@@ -91,7 +91,7 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 		if (decision && fr->refiner) {
 			flipaa_status status;
 			tr->stats->pixels_refined++;
-			status = fr->refiner->refine(fr, tr, &px, &ref);
+			status = fr->refiner->refine(fr, tr, call, &px, &ref);
 			if (status != FLIPAA_OK)
 				return status;
 			if (ref.escalated)
@@ -99,7 +99,11 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 		}
 		for (ch = 0; ch < 5; ch++)
 			sc->refined_sum[ch * tw + p] = ref.sum[ch];
-		if (ref.samples > 0) {
+		if (ref.own_primaries) {
+			sc->prim_weight[p] = 0.0f;
+			sc->count[p] = ref.weight;
+			finite_prims = 0;
+		} else if (ref.samples > 0) {
 			sc->prim_weight[p] = (float)fr->cfg.primary_weight;
 			sc->count[p] = (float)finite_prims * sc->prim_weight[p] + ref.weight;
 		} else {
@@ -107,7 +111,7 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 			sc->count[p] = (float)finite_prims;
 		}
 		if (want_counts)
-			sc->counts[(size_t)(j - tile->y0) * tw + p] = (uint8_t)(finite_prims + ref.samples);
+			sc->counts[(size_t)(j - tile->y0) * tw + p] = (uint8_t)fa_imin(finite_prims + ref.samples, 255);
 	}
 	job.n = tw;
 	job.k = k;
@@ -152,6 +156,7 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 	fa_store own_store, *st;
 	fa_scratch_size size;
 	fa_scratch sc;
+	void *call = NULL;
 	flipaa_status status = check_tile_call(frame, tile, trace, out, out_stride, counts, counts_stride);
 	int tw, th, j;
 	uint64_t gsum = 0, gcount = 0;
@@ -177,6 +182,11 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 	status = fa_scratch_alloc(cfg, &size, &sc);
 	if (status != FLIPAA_OK)
 		return status;
+	if (frame->refiner && frame->refiner->begin) {
+		status = frame->refiner->begin(frame, &call);
+		if (status != FLIPAA_OK)
+			goto done;
+	}
 
 	if (pl.one_pass) {
 		own_store.s = sc.samples;
@@ -189,7 +199,7 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 	}
 	fa_decide(frame, st, &pl.decide, pl.one_pass ? tile : NULL, &sc, &gsum, &gcount);
 	for (j = tile->y0; j < tile->y1; j++) {
-		status = render_row(frame, st, &pl, j, &tr, &sc, counts != NULL);
+		status = render_row(frame, st, &pl, j, &tr, call, &sc, counts != NULL);
 		if (status != FLIPAA_OK)
 			goto done;
 	}
@@ -205,6 +215,8 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 	}
 
 done:
+	if (call)
+		frame->refiner->end(frame, call);
 	fa_scratch_free(cfg, &sc);
 	if (stats)
 		flipaa_stats_add(stats, &local);

@@ -108,6 +108,9 @@ typedef struct fz_ctx {
 	double (*pos)[2];
 	size_t npos, cappos;
 	uint16_t extra[FZ_MAXDIM * FZ_MAXDIM]; /* refine + escalate lanes per pixel */
+	int tree;                /* FLIPAA_REFINE_TREE: a packet's points lie on
+	                            its pixel's border too, and neighbours share
+	                            them: no attribution to one pixel */
 } fz_ctx;
 
 static int fz_trace(const flipaa_trace_args *a)
@@ -170,8 +173,10 @@ static int fz_trace(const flipaa_trace_args *a)
 	} else {
 		/* a refinement packet serves one pixel: the one its lanes surround */
 		int i = (int)floor(mx / n + 0.5), j = (int)floor(my / n + 0.5);
-		FZ_CHECK(i >= 0 && i < c->W && j >= 0 && j < c->H);
-		c->extra[j * c->W + i] = (uint16_t)(c->extra[j * c->W + i] + n);
+		if (!c->tree) {
+			FZ_CHECK(i >= 0 && i < c->W && j >= 0 && j < c->H);
+			c->extra[j * c->W + i] = (uint16_t)(c->extra[j * c->W + i] + n);
+		}
 		if (a->kind == FLIPAA_RAYS_REFINE)
 			c->ref += (uint64_t)n;
 		else
@@ -467,8 +472,15 @@ static flipaa_status fz_render_frame(fz_run *r)
 			FZ_CHECK(s.nonfinite_samples == c->nonfinite - n0);
 			FZ_CHECK(s.pixels_refined <= s.pixels);
 			FZ_CHECK(s.pixels_escalated <= s.pixels_refined);
-			FZ_CHECK(s.refine_rays == s.pixels_refined * (uint64_t)fz_points(cfg->refine));
-			if (cfg->flags & FLIPAA_FLAG_QUADRANTS) {
+			if (cfg->refine == FLIPAA_REFINE_TREE) {
+				/* at most the 6 new points of the half-pixel level, and
+				 * the finer points of a pixel's lattice below it */
+				int side = (1 << cfg->tree_depth) + 1;
+				FZ_CHECK(s.refine_rays <= s.pixels_refined * 6);
+				FZ_CHECK(s.escalate_rays <= s.pixels_escalated * (uint64_t)(side * side - 9));
+			} else if (s.refine_rays != s.pixels_refined * (uint64_t)fz_points(cfg->refine)) {
+				FZ_CHECK(!"refine_rays == pixels_refined x pattern points");
+			} else if (cfg->flags & FLIPAA_FLAG_QUADRANTS) {
 				/* one to four quadrants' quarter of the pattern each */
 				uint64_t quarter = (uint64_t)fz_points(cfg->escalate) / 4;
 				FZ_CHECK(s.escalate_rays <= s.pixels_escalated * 4 * quarter);
@@ -499,7 +511,10 @@ static flipaa_status fz_render_frame(fz_run *r)
 				}
 				if (r->use_counts) {
 					uint8_t n = r->counts[(size_t)y * r->cstride + x];
-					if (c->nonfinite == 0) {
+					if (c->tree) {
+						/* a pixel's own lattice points, up to 255 */
+						FZ_CHECK(n <= 255);
+					} else if (c->nonfinite == 0) {
 						FZ_CHECK(n >= 1);
 						FZ_CHECK(n == k + extra);
 					} else {
@@ -643,6 +658,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	FZ_CHECK(ctx != NULL);
 	ctx->sc = &sc;
 	ctx->W = W;
+	ctx->tree = cfg.refine == FLIPAA_REFINE_TREE;
 	ctx->H = H;
 	b = fz_u8(&in);
 	ctx->abort_after = b >= 232 ? (long)(fz_u16(&in) % 1024) : -1;

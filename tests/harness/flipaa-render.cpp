@@ -41,13 +41,14 @@ const char *kUsage =
 	"  --all            the anchors and the four presets\n"
 	"kernel configuration (overrides apply to every kernel row)\n"
 	"  --preset NAME    base preset of the 'kernel' row (default fast)\n"
-	"  --primary tri|quad  --refine none|rgss4|nrooks16  --escalate none|rgss4|nrooks16\n"
+	"  --primary tri|quad  --refine none|rgss4|nrooks16|tree  --escalate none|rgss4|nrooks16\n"
+	"  --depth N        tree refinement: finest cell 1/2^N px (1..4)\n"
 	"  --mode @MODES@ (previous: the frame is played twice, the\n"
 	"                   second one reported)\n"
 	"  --thr-scale X  --thr-floor X  --thr-cap X  --thr-fixed X  --esc-scale X\n"
 	"  --primary-weight W  weight of primary samples in refined pixels (0..1)\n"
 	"  --gamma G  --jitter J  --transmit\n"
-	"  --block2x2  --quadrants  --no-flags  --isa @ISAS@\n"
+	"  --block2x2  --quadrants  --noise  --no-flags  --isa @ISAS@\n"
 	"  --threads N      tiles rendered by N threads (default 1)\n"
 	"  --tile N         tile size in pixels (default 32)\n"
 	"output\n"
@@ -124,6 +125,7 @@ flipaa_refine parse_refine(const char *s)
 	if (!std::strcmp(s, "none")) return FLIPAA_REFINE_NONE;
 	if (!std::strcmp(s, "rgss4")) return FLIPAA_REFINE_RGSS4;
 	if (!std::strcmp(s, "nrooks16")) return FLIPAA_REFINE_NROOKS16;
+	if (!std::strcmp(s, "tree")) return FLIPAA_REFINE_TREE;
 	usage_error(std::string("bad refinement: ") + s);
 }
 
@@ -132,12 +134,12 @@ struct Overrides {
 	bool primary = false, refine = false, escalate = false, mode = false;
 	bool thr_scale = false, thr_floor = false, thr_cap = false, thr_fixed = false;
 	bool esc_scale = false, pweight = false, gamma = false, jitter = false;
-	bool transmit = false, flags = false, isa = false;
+	bool transmit = false, flags = false, isa = false, depth = false;
 	flipaa_config v{};
 	bool any() const
 	{
 		return primary || refine || escalate || mode || thr_scale || thr_floor || thr_cap ||
-		       thr_fixed || esc_scale || pweight || gamma || jitter || transmit || flags || isa;
+		       thr_fixed || esc_scale || pweight || gamma || jitter || transmit || flags || isa || depth;
 	}
 	void apply(flipaa_config &c) const
 	{
@@ -156,6 +158,7 @@ struct Overrides {
 		if (transmit) c.use_transmit = v.use_transmit;
 		if (flags) c.flags = v.flags;
 		if (isa) c.isa = v.isa;
+		if (depth) c.tree_depth = v.tree_depth;
 	}
 };
 
@@ -286,6 +289,8 @@ int main(int argc, char **argv)
 		else if (a == "--transmit") { ov.transmit = true; ov.v.use_transmit = 1; }
 		else if (a == "--block2x2") { ov.flags = true; ov.v.flags |= FLIPAA_FLAG_BLOCK2X2; }
 		else if (a == "--quadrants") { ov.flags = true; ov.v.flags |= FLIPAA_FLAG_QUADRANTS; }
+		else if (a == "--noise") { ov.flags = true; ov.v.flags |= FLIPAA_FLAG_NOISE; }
+		else if (a == "--depth") { ov.depth = true; ov.v.tree_depth = parse_int("--depth", val()); }
 		else if (a == "--no-flags") { ov.flags = true; ov.v.flags = 0; }
 		else if (a == "--isa") {
 			const char *s = val();

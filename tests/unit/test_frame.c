@@ -379,6 +379,100 @@ static void quadrants(void)
 	CHECK(st.pixels_refined == 4 && st.pixels_escalated == 0 && r.esc_rays == 0);
 }
 
+/* ---- hierarchical refinement (FLIPAA_REFINE_TREE) ----------------------- */
+/* shape 0: black left of an edge at x = 1.3, white right of it;
+ * shape 1: a checker of half-pixel squares centred on the half-pixel
+ * lattice, so that every quadrant's four corners alternate */
+static int tree_scene(const flipaa_trace_args *a)
+{
+	const int *shape = (const int *)a->user;
+	int l;
+	for (l = 0; l < 4; l++) {
+		float v;
+		if (!a->valid[l])
+			continue;
+		if (*shape == 0)
+			v = a->x[l] > 1.3 ? 1.0f : 0.0f;
+		else
+			v = (float)(((long)floor(2.0 * (a->x[l] + 0.5) + 0.25) + (long)floor(2.0 * (a->y[l] + 0.5) + 0.25)) & 1);
+		a->r[l] = a->g[l] = a->b[l] = v;
+		a->f[l] = a->t[l] = 0.0f;
+	}
+	return 0;
+}
+
+static void tree(void)
+{
+	flipaa_config cfg;
+	flipaa_stats st;
+	float img[4 * 2 * 5], one[4 * 2 * 5];
+	uint8_t counts[4 * 2];
+	int shape = 0, i, j;
+	flipaa_config_preset(&cfg, FLIPAA_PRESET_PAPER_TRI);
+	cfg.gamma = 1.0;
+	cfg.threshold_mode = FLIPAA_THRESHOLD_FIXED;
+	cfg.threshold_fixed = 0.5;
+	cfg.refine = FLIPAA_REFINE_TREE;
+	cfg.escalate_scale = 1.0;
+	cfg.tree_depth = 2;
+
+	/* The edge runs through pixels (1, 0) and (1, 1) (x 0.5..1.5) at
+	 * u = 0.8; FLIPTRI's samples of those differ, of the others not.  On the
+	 * 1/16 px lattice of pixel column 1 (X 16..32, edge at X = 28.8): the
+	 * half-pixel level adds 6 points to pixel (1, 0)'s 3 primary ones and 4
+	 * to pixel (1, 1)'s (3 of its 9 are primary, 3 on the shared edge);
+	 * the right-hand quadrants (X 24..32) divide: 9 points in each pixel,
+	 * one of them on the shared edge.  10 first-level rays, 17 more. */
+	memset(&st, 0, sizeof st);
+	CHECK_STATUS(tu_render(&cfg, 4, 2, NULL, 4, 2, tree_scene, &shape, img, counts, &st, NULL), FLIPAA_OK);
+	CHECK(st.pixels_refined == 2 && st.pixels_escalated == 2);
+	CHECK(st.refine_rays == 10 && st.escalate_rays == 17);
+	/* trapezoid over the leaves: the left quadrants (weight 4 per corner)
+	 * are black; of the 8 cells of 1/4 px (weight 1) the 4 at X 28..32 have
+	 * 2 white corners: 8 / (32 + 32) */
+	for (j = 0; j < 2; j++) {
+		CHECK(img[(j * 4 + 1) * 5] == 0.125f);
+		CHECK(img[(j * 4 + 0) * 5] == 0.0f && img[(j * 4 + 2) * 5] == 1.0f);
+		CHECK(counts[j * 4 + 1] == 18 && counts[j * 4 + 2] == 3);
+	}
+	/* tiles of one pixel: the same image; points on the pixels' shared edge
+	 * (3 of the half-pixel level, 1 below) are traced by both */
+	memset(&st, 0, sizeof st);
+	CHECK_STATUS(tu_render(&cfg, 4, 2, NULL, 1, 1, tree_scene, &shape, one, NULL, &st, NULL), FLIPAA_OK);
+	CHECK(memcmp(img, one, sizeof img) == 0);
+	CHECK(st.refine_rays == 12 && st.escalate_rays == 18);
+
+	/* depth 1: the 3 x 3 points only, 4 of 16 corner weights white */
+	cfg.tree_depth = 1;
+	memset(&st, 0, sizeof st);
+	CHECK_STATUS(tu_render(&cfg, 4, 2, NULL, 4, 2, tree_scene, &shape, img, NULL, &st, NULL), FLIPAA_OK);
+	CHECK(st.refine_rays == 10 && st.escalate_rays == 0 && st.pixels_escalated == 0);
+	CHECK(img[1 * 5] == 0.25f && img[5 * 5] == 0.25f);
+	/* a cell divides only where its corners differ by more than the
+	 * threshold: 3.0 = 6 x 0.5 is not more */
+	cfg.tree_depth = 2;
+	cfg.escalate_scale = 6.0;
+	memset(&st, 0, sizeof st);
+	CHECK_STATUS(tu_render(&cfg, 4, 2, NULL, 4, 2, tree_scene, &shape, img, NULL, &st, NULL), FLIPAA_OK);
+	CHECK(st.escalate_rays == 0 && img[1 * 5] == 0.25f);
+
+	/* the checker: every pixel refines and all four quadrants of each
+	 * differ; they divide (the 17 x 9 points of the 1/4 px lattice minus
+	 * the 9 x 5 of the half-pixel one), unless FLIPAA_FLAG_NOISE takes
+	 * four differing siblings for texture */
+	shape = 1;
+	cfg.escalate_scale = 1.0;
+	memset(&st, 0, sizeof st);
+	CHECK_STATUS(tu_render(&cfg, 4, 2, NULL, 4, 2, tree_scene, &shape, img, NULL, &st, NULL), FLIPAA_OK);
+	CHECK(st.pixels_refined == 8 && st.pixels_escalated == 8 && st.escalate_rays == 17 * 9 - 9 * 5);
+	cfg.flags = FLIPAA_FLAG_NOISE;
+	memset(&st, 0, sizeof st);
+	CHECK_STATUS(tu_render(&cfg, 4, 2, NULL, 4, 2, tree_scene, &shape, img, NULL, &st, NULL), FLIPAA_OK);
+	CHECK(st.pixels_refined == 8 && st.pixels_escalated == 0 && st.escalate_rays == 0);
+	for (i = 0; i < 8; i++)
+		CHECK(img[i * 5] == 0.5f);
+}
+
 /* ---- non-finite samples -------------------------------------------------- */
 static int nan_at_origin(const flipaa_trace_args *a)
 {
@@ -516,7 +610,7 @@ static void bad_input(void)
 #define BAD(field, value, want) do { c = cfg; c.field = value; CHECK_STATUS(flipaa_config_check(&c), want); \
 		CHECK_STATUS(flipaa_frame_create(&c, 8, 8, NULL, &f), want); } while (0)
 	BAD(primary, (flipaa_primary)2, FLIPAA_ERROR_OPTION);
-	BAD(refine, (flipaa_refine)3, FLIPAA_ERROR_OPTION);
+	BAD(refine, (flipaa_refine)4, FLIPAA_ERROR_OPTION);
 	BAD(escalate, FLIPAA_REFINE_RGSS4, FLIPAA_ERROR_OPTION);         /* same as refine */
 	BAD(threshold_mode, (flipaa_threshold_mode)3, FLIPAA_ERROR_OPTION);
 	BAD(flags, 0x80u, FLIPAA_ERROR_OPTION);
@@ -540,6 +634,20 @@ static void bad_input(void)
 	c = cfg;
 	c.refine = FLIPAA_REFINE_NONE;
 	c.escalate = FLIPAA_REFINE_NROOKS16;
+	CHECK_STATUS(flipaa_config_check(&c), FLIPAA_ERROR_OPTION);
+	/* the tree: FLIPTRI only, no second pattern, depth 1..4 */
+	c = cfg;
+	c.refine = FLIPAA_REFINE_TREE;
+	c.escalate = FLIPAA_REFINE_NONE;
+	for (s = 0; s <= FLIPAA_TREE_MAX_DEPTH + 1; s++) {
+		c.tree_depth = s;
+		CHECK_STATUS(flipaa_config_check(&c), s >= 1 && s <= FLIPAA_TREE_MAX_DEPTH ? FLIPAA_OK : FLIPAA_ERROR_OPTION);
+	}
+	c.tree_depth = 2;
+	c.escalate = FLIPAA_REFINE_NROOKS16;
+	CHECK_STATUS(flipaa_config_check(&c), FLIPAA_ERROR_OPTION);
+	c.escalate = FLIPAA_REFINE_NONE;
+	c.primary = FLIPAA_PRIMARY_FLIPQUAD;
 	CHECK_STATUS(flipaa_config_check(&c), FLIPAA_ERROR_OPTION);
 	/* calls out of order and bad tiles */
 	CHECK_STATUS(flipaa_frame_create(&cfg, 8, 8, NULL, &f), FLIPAA_OK);
@@ -728,9 +836,16 @@ static void counting(void)
 		CHECK_STATUS(tu_render(&cfg, 50, 30, NULL, 16, 16, tu_trace, &(tu_scene){ 0, 3 }, img, counts, &st, NULL), FLIPAA_OK);
 		for (p = 0; p < 50 * 30; p++)
 			sum += counts[p];
-		CHECK(sum == (uint64_t)k * 50 * 30 + st.refine_rays + st.escalate_rays);
 		CHECK(st.pixels == 50 * 30);
-		CHECK(st.refine_rays == st.pixels_refined * (cfg.refine == FLIPAA_REFINE_RGSS4 ? 4 : 16));
+		if (cfg.refine == FLIPAA_REFINE_TREE) {
+			/* a refined pixel counts its lattice points (9 or more), which
+			 * it shares with its neighbours */
+			CHECK(sum >= (uint64_t)k * (50 * 30 - st.pixels_refined) + 9 * st.pixels_refined);
+			CHECK(st.refine_rays <= 6 * st.pixels_refined);
+		} else {
+			CHECK(sum == (uint64_t)k * 50 * 30 + st.refine_rays + st.escalate_rays);
+			CHECK(st.refine_rays == st.pixels_refined * (cfg.refine == FLIPAA_REFINE_RGSS4 ? 4 : 16));
+		}
 		CHECK(st.pixels_refined > 0);
 		if (preset == FLIPAA_PRESET_PAPER_TRI || preset == FLIPAA_PRESET_PAPER_QUAD)
 			CHECK(st.pixels_refined < st.pixels);
@@ -802,6 +917,7 @@ int main(void)
 	nonfinite();
 	hot_pixel_frame();
 	quadrants();
+	tree();
 	bad_input();
 	faults();
 	counting();
