@@ -37,7 +37,7 @@ const char *flipaa_status_string(flipaa_status status)
 /* Names: the one list of each                                               */
 /* ------------------------------------------------------------------------- */
 static const char *const preset_names[FLIPAA_PRESET_COUNT] = {
-	"paper-tri", "paper-quad", "fast", "high"
+	"paper-tri", "paper-quad", "fast", "high", "tree"
 };
 static const char *const threshold_mode_names[FLIPAA_THRESHOLD_MODE_COUNT] = {
 	"frame", "previous", "fixed"
@@ -145,6 +145,7 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 		break;
 	case FLIPAA_PRESET_FAST:
 	case FLIPAA_PRESET_HIGH:
+	case FLIPAA_PRESET_TREE:
 		/* Tuned on dense-field playback of nine Debian example scenes and
 		 * confirmed in POV-Ray on the corpus (README, "How the presets were
 		 * chosen"): decisions per aligned 2x2 block catch what one pixel's
@@ -160,7 +161,16 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 		cfg->threshold_floor = 6.0 / 255.0;
 		cfg->primary_weight = 0.5;
 		cfg->flags = FLIPAA_FLAG_BLOCK2X2;
-		if (preset == FLIPAA_PRESET_FAST) {
+		if (preset == FLIPAA_PRESET_TREE) {
+			/* tree: fast's detection, then hierarchical refinement to
+			 * cells of 1/4 px (POV-Ray's +R3, as method 2), dividing the
+			 * cells whose corners differ by over 3 x the threshold; ahead
+			 * of fast on shadow and geometric edges, behind it on moire
+			 * (README, "How the presets were chosen") */
+			cfg->refine = FLIPAA_REFINE_TREE;
+			cfg->escalate = FLIPAA_REFINE_NONE;
+			cfg->escalate_scale = 3.0;
+		} else if (preset == FLIPAA_PRESET_FAST) {
 			/* fast: only the quadrants that two nearby samples differing
 			 * by over 3 x the threshold run through.  Against whole-pixel
 			 * escalation at 4 x the seven samples' range: +1.1 dB median

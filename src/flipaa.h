@@ -240,9 +240,10 @@ typedef enum flipaa_preset {
 	FLIPAA_PRESET_PAPER_TRI  = 0, /* FLIPTRI + RGSS-4, frame mean x1 */
 	FLIPAA_PRESET_PAPER_QUAD = 1, /* FLIPQUAD + N-rooks-16, frame mean x1 */
 	FLIPAA_PRESET_FAST       = 2, /* tuned default */
-	FLIPAA_PRESET_HIGH       = 3  /* tuned high quality */
+	FLIPAA_PRESET_HIGH       = 3, /* tuned high quality */
+	FLIPAA_PRESET_TREE       = 4  /* fast's detection, hierarchical refinement */
 } flipaa_preset;
-#define FLIPAA_PRESET_COUNT 4
+#define FLIPAA_PRESET_COUNT 5
 
 /** Optional allocator (zstd's customMem idea); NULL alloc = malloc/free.
  *  Tests use it to inject allocation failures. */

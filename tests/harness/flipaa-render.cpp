@@ -38,7 +38,7 @@ const char *kUsage =
 	"  --method M       add a row; M is an anchor (noaa, grid10 = 3x3 grid + centre,\n"
 	"                   rooks8 = 8 N-rooks), a preset name (@PRESETS@)\n"
 	"                   or 'kernel' (the --preset plus overrides)\n"
-	"  --all            the anchors and the four presets\n"
+	"  --all            the anchors and the five presets\n"
 	"kernel configuration (overrides apply to every kernel row)\n"
 	"  --preset NAME    base preset of the 'kernel' row (default fast)\n"
 	"  --primary tri|quad  --refine none|rgss4|nrooks16|tree  --escalate none|rgss4|nrooks16\n"

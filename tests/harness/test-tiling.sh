@@ -12,18 +12,19 @@
 
 for scene in checker highlights; do
 	harness --scene "$scene" --size 61x43 --cache "$HARNESS_CACHE" --tile 16 \
-		--check-tiling --method paper-tri --method paper-quad --method fast --method high
+		--check-tiling --method paper-tri --method paper-quad --method fast --method high \
+		--method tree
 	for mode in previous fixed; do
 		harness --scene "$scene" --size 61x43 --cache "$HARNESS_CACHE" --tile 16 \
-			--check-tiling --mode "$mode" --method paper-tri --method paper-quad
+			--check-tiling --mode "$mode" --method paper-tri --method paper-quad --method tree
 	done
 done
 harness --field "$FIELDS/shadows-80x60-s8.exr" --scale 8 --tile 32 --check-tiling \
-	--method paper-tri --method fast
+	--method paper-tri --method fast --method tree
 # every kernel row must have produced a result line
 rows=$(grep -c . "$work/rows")
-if [ "$rows" -ne 18 ]; then
-	echo "ERROR: expected 18 result rows, got $rows"
+if [ "$rows" -ne 25 ]; then
+	echo "ERROR: expected 25 result rows, got $rows"
 	exit 99
 fi
 if [ $kernel_failed -ne 0 ]; then

@@ -587,7 +587,9 @@ static void bad_input(void)
 	float img[64 * 5];
 	int s;
 	CHECK_STATUS(flipaa_config_preset(NULL, FLIPAA_PRESET_FAST), FLIPAA_ERROR_NULL);
-	CHECK_STATUS(flipaa_config_preset(&cfg, (flipaa_preset)4), FLIPAA_ERROR_PRESET);
+	CHECK_STATUS(flipaa_config_preset(&cfg, (flipaa_preset)FLIPAA_PRESET_COUNT), FLIPAA_ERROR_PRESET);
+	CHECK_STATUS(flipaa_preset_from_name("tree", &pr), FLIPAA_OK);
+	CHECK(pr == FLIPAA_PRESET_TREE);
 	CHECK_STATUS(flipaa_config_preset(&cfg, (flipaa_preset)-1), FLIPAA_ERROR_PRESET);
 	CHECK_STATUS(flipaa_preset_from_name("nope", &pr), FLIPAA_ERROR_PRESET);
 	CHECK_STATUS(flipaa_preset_from_name(NULL, &pr), FLIPAA_ERROR_NULL);
