@@ -39,6 +39,11 @@ for mode in frame fixed; do
 	am4 high-$mode-wt1 +APhigh +AT$mode +WT1 +BS32 &&
 	am4 high-$mode-wt4 +APhigh +AT$mode +WT4 +BS8 &&
 		same high-$mode-wt1 high-$mode-wt4 "high $mode: +WT1 +BS32 = +WT4 +BS8"
+	# the tree shares points between pixels, and between blocks only by
+	# tracing them in both
+	am4 tree-$mode-wt1 +APtree +AT$mode +WT1 +BS32 &&
+	am4 tree-$mode-wt4 +APtree +AT$mode +WT4 +BS8 &&
+		same tree-$mode-wt1 tree-$mode-wt4 "tree $mode: +WT1 +BS32 = +WT4 +BS8"
 done
 
 # the kernel must actually have refined something, or the checks above
@@ -72,6 +77,12 @@ am4 cols1 +APfast +ATfixed +SC1 +EC37 &&
 am4 cols2 +APfast +ATfixed +SC38 +EC$W +BS16 &&
 	oiiotool cols1.png cols2.png --add -d uint8 -o cols.png &&
 	same "$full" cols "full render = stitched +SC/+EC strips"
+am4 trows1 +APtree +ATfixed +SR1 +ER17 +WT2 &&
+am4 trows2 +APtree +ATfixed +SR18 +ER36 +BS8 +WT4 &&
+am4 trows3 +APtree +ATfixed +SR37 +ER51 +WT1 +BS64 &&
+am4 trows4 +APtree +ATfixed +SR52 +ER$H +WT2 +BS16 &&
+	oiiotool trows1.png trows2.png --add trows3.png --add trows4.png --add -d uint8 -o trows.png &&
+	same tree-fixed-wt1 trows "tree: full render = 4 stitched +SR/+ER strips"
 # a strip alone must not be the whole image (the stitching must mean something)
 if same_pixels "$full.png" rows2.png; then
 	fail "a partial render equals the full render"
