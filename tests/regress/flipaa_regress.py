@@ -206,8 +206,10 @@ _METHOD_RE = re.compile(r"Antialiasing\.+On\s+\(Method (\d+)")
 _AAOFF_RE = re.compile(r"Antialiasing\.+Off")
 # statistics the +AM4 patch adds (patches/0004)
 _AM4_RE = re.compile(r"Adaptive AA \(Method 4\): preset (\S+), threshold \((\w+)\) ([\d.]+|-)")
-_AM4_REFINED_RE = re.compile(r"AA Pixels:\s+(\d+)\s+Refined:\s+(\d+)\s+Share:\s+([\d.]+)%")
-_AM4_RAYS_RE = re.compile(r"Primary:\s+(\d+)\s+Extra:\s+(\d+)\s+Rays/Pxl:\s+([\d.]+)")
+_AM4_PIXELS_RE = re.compile(r"^AA Pixels:\s+(\d+)\s+Refined:\s+(\d+) \(([\d.]+)%\)"
+                            r"\s+Escalated:\s+(\d+) \(([\d.]+)%\)", re.M)
+_AM4_RAYS_RE = re.compile(r"^Primary:\s+(\d+)\s+Extra:\s+(\d+)\s*$", re.M)
+_AM4_PERPIXEL_RE = re.compile(r"^Rays/Pxl:\s+([\d.]+) \(primary ([\d.]+), extra ([\d.]+)\)", re.M)
 # valgrind --tool=cachegrind's summary
 _IREFS_RE = re.compile(r"^==\d+== I\s+refs:\s+([\d,]+)", re.M)
 
@@ -232,13 +234,20 @@ def parse_stats(text):
         st["am4_preset"] = m.group(1)
         st["am4_threshold_mode"] = m.group(2)
         st["am4_threshold"] = None if m.group(3) == "-" else float(m.group(3))
-    m = _AM4_REFINED_RE.search(text)
+    m = _AM4_PIXELS_RE.search(text)
     if m:
+        st["am4_pixels"], st["am4_refined"] = int(m.group(1)), int(m.group(2))
         st["am4_refined_share"] = float(m.group(3)) / 100.0
+        st["am4_escalated"] = int(m.group(4))
+        st["am4_escalated_share"] = float(m.group(5)) / 100.0
     m = _AM4_RAYS_RE.search(text)
     if m:
         st["am4_primary"], st["am4_extra"] = int(m.group(1)), int(m.group(2))
-        st["am4_rays_per_pixel"] = float(m.group(3))
+    m = _AM4_PERPIXEL_RE.search(text)
+    if m:
+        st["am4_rays_per_pixel"] = float(m.group(1))
+        st["am4_primary_per_pixel"] = float(m.group(2))
+        st["am4_extra_per_pixel"] = float(m.group(3))
     m = _IREFS_RE.search(text)
     if m:
         st["irefs"] = int(m.group(1).replace(",", ""))
