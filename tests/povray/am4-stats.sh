@@ -46,9 +46,38 @@ for run in "paper-tri frame" "fast frame" "high fixed" "fast previous"; do
 	[ "$refined" -lt "$aapixels" ] || fail "$preset $mode: every pixel refined"
 	grep -q "^Adaptive AA (Method 4): preset $preset, threshold ($mode) [0-9]" "$log" ||
 		fail "$preset $mode: no threshold line"
+	# each label once: "Refined: n (share)   Escalated: n (share)" and
+	# "Rays/Pxl: r (primary a, extra b)", with r = a + b = rays / pixels
+	grep -q "^AA Pixels: *$aapixels   Refined: *$refined ([0-9.]*%)   Escalated: [0-9]* ([0-9.]*%)\$" "$log" ||
+		fail "$preset $mode: AA Pixels line not 'AA Pixels: n   Refined: n (s%)   Escalated: n (s%)'"
+	set -- $(line_numbers "$log" "Rays/Pxl:")
+	want=$(awk -v p="$primary" -v e="$extra" -v n="$aapixels" \
+		'BEGIN { printf "%.3f %.3f %.3f", (p + e) / n, p / n, e / n }')
+	if [ "$*" = "$want" ] && grep -q "^Rays/Pxl: *[0-9.]* (primary [0-9.]*, extra [0-9.]*)\$" "$log"; then
+		pass "$preset $mode: Rays/Pxl $1 (primary $2, extra $3)"
+	else
+		fail "$preset $mode: Rays/Pxl line '$(grep "^Rays/Pxl:" "$log")', expected numbers $want"
+	fi
+	[ "$(grep -c "Rays/Pxl" "$log")" -eq 1 ] || fail "$preset $mode: more than one Rays/Pxl label"
+	# progress: the presample pass of frame mode has its own line and count
+	# (like the radiosity pretrace), then the render pass counts from 0
+	tr '\r' '\n' <"$log" | grep -E '^(Performing AA presample|Rendered) ' >progress.txt
+	first_render=$(grep -n '^Rendered ' progress.txt | head -n 1 | cut -d: -f1)
+	last_presample=$(grep -n '^Performing AA presample' progress.txt | tail -n 1 | cut -d: -f1)
+	total=$((96 * 72))
 	if [ "$mode" = frame ]; then
 		grep -q "of which AA presample" "$log" || fail "$preset $mode: no presample time line"
+		if [ -n "$last_presample" ] && [ -n "$first_render" ] && [ "$last_presample" -lt "$first_render" ] &&
+			grep -q "^Performing AA presample: $total of $total pixels (100%)" progress.txt; then
+			pass "$preset $mode: presample progress on its own lines, up to $total of $total, before the render pass"
+		else
+			fail "$preset $mode: presample progress missing or mixed with the render pass: $(tr '\n' '|' <progress.txt)"
+		fi
+	elif [ -n "$last_presample" ]; then
+		fail "$preset $mode: presample progress in a one-pass mode"
 	fi
+	grep -q "^Rendered $total of $total pixels (100%)" progress.txt ||
+		fail "$preset $mode: render progress does not reach $total of $total"
 	if [ "$preset" = paper-tri ] && [ "$mode" = frame ]; then
 		# every unique FLIPTRI sample once: per 2x2 block one corner and eight
 		# edge samples shared by two blocks (1.25 per pixel), plus the half
