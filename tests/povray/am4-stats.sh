@@ -61,7 +61,7 @@ for run in "paper-tri frame" "fast frame" "high fixed" "fast previous"; do
 	[ "$(grep -c "Rays/Pxl" "$log")" -eq 1 ] || fail "$preset $mode: more than one Rays/Pxl label"
 	# progress: the presample pass of frame mode has its own line and count
 	# (like the radiosity pretrace), then the render pass counts from 0
-	tr '\r' '\n' <"$log" | grep -E '^(Performing AA presample|Rendered) ' >progress.txt
+	tr '\r' '\n' <"$log" | grep -E '^(Performing AA presample:|Rendered) ' >progress.txt
 	first_render=$(grep -n '^Rendered ' progress.txt | head -n 1 | cut -d: -f1)
 	last_presample=$(grep -n '^Performing AA presample' progress.txt | tail -n 1 | cut -d: -f1)
 	total=$((96 * 72))
