@@ -410,6 +410,140 @@ def error_map(img_path, ref_path, out_path, gain=ERRMAP_GAIN):
              "-d", "uint8", "-o", out_path)
 
 
+# ---------------------------------------------------------------- contact sheets
+
+def method_label(args):
+    """Short name of a method from its POV-Ray arguments, as a user would
+    type it: '-A' is +AM0, Antialias_Preset=NAME and +AT<mode> give the
+    preset and mode names alone ('+AM4 +A0.3 fast')."""
+    words = []
+    for a in (args.split() if isinstance(args, str) else list(args)):
+        if a == "-A":
+            words.append("+AM0 (no AA)")
+        elif a.startswith("Antialias_Preset="):
+            words.append(a.split("=", 1)[1])
+        elif a.startswith("+AT"):
+            words.append(a[3:])
+        else:
+            words.append(a)
+    return " ".join(words)
+
+
+def cost_label(row):
+    """The label lines under a method's image: method, rays/px, time ratio
+    against +AM0 and PSNR, from a measured row (measure or corpus-report)."""
+    return [method_label(row["args"]),
+            "%s rays/px" % fmt(row.get("rays_per_pixel"), ".2f"),
+            "%sx time" % fmt(row.get("cpu_ratio"), ".2f"),
+            "%s dB" % fmt(row.get("psnr"), ".2f")]
+
+
+def _font():
+    """A TrueType font file for oiiotool --text: the DejaVu Sans matplotlib
+    ships (python3-matplotlib is a dependency of the harness already), since
+    OpenImageIO finds no default font on a bare system."""
+    from matplotlib import font_manager
+    return font_manager.findfont(font_manager.FontProperties(family="DejaVu Sans"),
+                                 fallback_to_default=True)
+
+
+def _tile_rgb(path, w, h, scale):
+    """An image as an h x w x 3 float array: one channel made grey, alpha
+    dropped, scaled up by an integer factor (nearest, pixels stay visible)
+    or resized to w x h."""
+    import numpy as np
+    if path is None:
+        return np.zeros((h, w, 3), np.float32)
+    buf = read_image(path)
+    spec = buf.spec()
+    a = buf.get_pixels(oiio.FLOAT).reshape(spec.height, spec.width, spec.nchannels)
+    a = np.repeat(a[:, :, :1], 3, axis=2) if spec.nchannels == 1 else a[:, :, :3]
+    if scale > 1:
+        a = np.repeat(np.repeat(a, scale, axis=0), scale, axis=1)
+    if a.shape[:2] != (h, w):
+        src = oiio.ImageBuf(oiio.ImageSpec(a.shape[1], a.shape[0], 3, oiio.FLOAT))
+        src.set_pixels(oiio.ROI(0, a.shape[1], 0, a.shape[0], 0, 1, 0, 3), np.ascontiguousarray(a))
+        dst = ImageBufAlgo.resize(src, roi=oiio.ROI(0, w, 0, h, 0, 1, 0, 3))
+        a = dst.get_pixels(oiio.FLOAT).reshape(h, w, 3)
+    return a
+
+
+def labelled_sheet(tiles, labels, out_png, row_titles=None, title=None, tile_size=None,
+                   label_after_row=0, pad=4):
+    """Write a contact sheet: tiles[r][c] (image paths, None for a black
+    tile), one column per method; under row label_after_row each column's
+    label lines (cost_label), the row titles at the left, title lines on
+    top.  Tiles are scaled to tile_size (w, h) (default: the first tile's
+    size, small crops scaled up by an integer factor to at least 160 px).
+    Text with oiiotool --text."""
+    import numpy as np
+    first = next(p for row in tiles for p in row if p is not None)
+    spec = read_image(first).spec()
+    scale = 1
+    if tile_size is None:
+        scale = max(1, -(-160 // spec.width))
+        tile_size = (spec.width * scale, spec.height * scale)
+    tw, th = tile_size
+    font = _font()
+    size = max(11, min(16, tw // 12))
+    line = int(round(size * 1.3))
+    ncols = max(len(r) for r in tiles)
+    # wrap label lines at word boundaries to the tile width (DejaVu Sans
+    # averages about 0.6 em per character)
+    def wrap(lines, px):
+        per_line = max(8, int(px / (0.6 * size)))
+        out = []
+        for t in lines:
+            cur = ""
+            for word in t.split(" "):
+                if cur and len(cur) + 1 + len(word) > per_line:
+                    out.append(cur)
+                    cur = word
+                else:
+                    cur = (cur + " " + word) if cur else word
+            out.append(cur)
+        return out
+    labels = [wrap(lab, tw) for lab in labels]
+    nlabel = max((len(lab) for lab in labels), default=0)
+    label_h = nlabel * line + pad
+    left = (max(len(t) for t in row_titles) * size * 6 // 10 + 2 * pad) if row_titles else 0
+    width = left + ncols * (tw + pad) + pad
+    title = wrap(title, width - 2 * pad) if title else None
+    top = (len(title) * line + pad) if title else 0
+    heights = [th + (label_h if r == label_after_row else 0) for r in range(len(tiles))]
+    height = top + sum(h + pad for h in heights) + pad
+    canvas = np.zeros((height, width, 3), np.float32)
+    texts = []  # (x, y baseline, text)
+    for i, t in enumerate(title or []):
+        texts.append((pad, top - pad - (len(title) - 1 - i) * line - line // 4, t))
+    y = top + pad
+    for r, row in enumerate(tiles):
+        for c in range(ncols):
+            x = left + pad + c * (tw + pad)
+            canvas[y:y + th, x:x + tw] = _tile_rgb(row[c] if c < len(row) else None,
+                                                   tw, th, scale)
+            if r == label_after_row and c < len(labels):
+                for k, t in enumerate(labels[c]):
+                    texts.append((x + 2, y + th + (k + 1) * line - line // 4, t))
+        if row_titles and r < len(row_titles):
+            texts.append((pad, y + th // 2 + size // 2, row_titles[r]))
+        y += heights[r] + pad
+    tmp = out_png + ".tmp.png"
+    buf = oiio.ImageBuf(oiio.ImageSpec(width, height, 3, oiio.FLOAT))
+    buf.set_pixels(oiio.ROI(0, width, 0, height, 0, 1, 0, 3), np.clip(canvas, 0, 1))
+    if not buf.write(tmp, oiio.UINT8):
+        raise RuntimeError("cannot write %s: %s" % (tmp, buf.geterror()))
+    cmd = [tmp]
+    for x, yb, t in texts:
+        # oiiotool would read a text starting with '-' as an option
+        cmd += ["--text:x=%d:y=%d:font=%s:size=%d:color=1,1,1" % (x, yb, font, size),
+                " " + t if t.startswith("-") else t]
+    try:
+        oiiotool(*(cmd + ["-d", "uint8", "-o", out_png]))
+    finally:
+        os.remove(tmp)
+
+
 # ---------------------------------------------------------------- references
 
 def ref_key(povray, scene, width, height, args, depth):
@@ -629,10 +763,12 @@ def fmt_mark(mark, v, spec=".2f"):
 
 
 def measure(povray, scene, width, height, methods, imgdir, ref, rounds=3, threads=2,
-            depth=8, progress=True):
+            depth=8, progress=True, sample_maps=False):
     """Render methods [(id, args)] of scene back to back, rounds times, with
     +AM0 first in each round; return one row per method: rays/px, median
-    trace CPU and wall ratio to +AM0, error against ref, image path."""
+    trace CPU and wall ratio to +AM0, error against ref, image path.  With
+    sample_maps, the +AM4 methods also write imgdir/<id>.map.png in the
+    first round (Antialias_Sample_Map, written after the timed trace)."""
     os.makedirs(imgdir, exist_ok=True)
     allm = [("am0", ["-A"])] + [m for m in methods if m[0] != "am0"]
     per = {mid: {"cpu": [], "wall": [], "st": None, "png": None, "stable": True}
@@ -641,7 +777,10 @@ def measure(povray, scene, width, height, methods, imgdir, ref, rounds=3, thread
         base = None
         for mid, margs in allm:
             png = os.path.join(imgdir, "%s.png" % mid if rnd == 0 else "%s.round%d.png" % (mid, rnd))
-            st = run_povray(povray, scene, margs, width, height, png, threads=threads, depth=depth)
+            extra = (["Antialias_Sample_Map=" + os.path.join(imgdir, "%s.map.png" % mid)]
+                     if sample_maps and rnd == 0 and "+AM4" in margs else [])
+            st = run_povray(povray, scene, list(margs) + extra, width, height, png,
+                            threads=threads, depth=depth)
             if mid == "am0":
                 base = st
             p = per[mid]
