@@ -1,0 +1,132 @@
+#!/bin/sh
+# The README stays true: its commands and its table of options work.
+#
+# - every "tests/bootstrap-debian.sh && make TARGET" line names an
+#   executable script and a target of the generated Makefile;
+# - every "build/povray/bin/povray ..." line renders with the patched POV-Ray
+#   (on a small scene: +I, +W, +H and +O are replaced);
+# - every row of the options table (the block under the header line
+#   "option (add to the command) ..." up to its closing rule) renders a small
+#   scene with those options added, and what the options name shows in the
+#   render: method 4 in POV-Ray's options and statistics, the preset (+AP,
+#   Antialias_Preset=) and threshold mode (+AT) in the statistics, the sample
+#   map file (Antialias_Sample_Map=) written.
+. "${top_srcdir:-$(dirname "$0")/../..}/tests/povray/common.sh"
+
+readme=$top_srcdir/README
+[ -f "$readme" ] || hard_error "no README at $readme"
+require_patched
+
+scene=$TEST_SCENES/edges.pov
+
+# the two commands at the top
+targets=$(sed -n 's/^ *tests\/bootstrap-debian\.sh && make \([a-z-]*\).*/\1/p' "$readme")
+[ -n "$targets" ] || fail "README: no 'tests/bootstrap-debian.sh && make TARGET' command"
+[ -x "$top_srcdir/tests/bootstrap-debian.sh" ] || fail "README names tests/bootstrap-debian.sh, which is not an executable script"
+for t in $targets; do
+	if grep -q "^$t:" "$top_builddir/Makefile"; then
+		pass "README command: make $t is a target"
+	else
+		fail "README command: make $t is not a target of $top_builddir/Makefile"
+	fi
+done
+
+# check_render LOG OPTIONS...: the render succeeded and shows what OPTIONS name
+check_render() {
+	_log=$1
+	shift
+	_want_map=
+	for _o in "$@"; do
+		case "$_o" in
+			+AM4 | Sampling_Method=4)
+				grep -q "Antialiasing\.*On  *(Method 4" "$_log" ||
+					fail "'$*': POV-Ray does not report method 4"
+				grep -q "^Adaptive AA (Method 4): " "$_log" ||
+					fail "'$*': no method 4 statistics"
+				;;
+			+AP* | Antialias_Preset=*)
+				_p=${_o#+AP}
+				_p=${_p#Antialias_Preset=}
+				grep -q "^Adaptive AA (Method 4): preset $_p," "$_log" ||
+					fail "'$*': statistics do not name preset $_p"
+				;;
+			+AT* | Antialias_Threshold_Mode=*)
+				_m=${_o#+AT}
+				_m=${_m#Antialias_Threshold_Mode=}
+				grep -q "^Adaptive AA (Method 4): .*threshold ($_m)" "$_log" ||
+					fail "'$*': statistics do not name threshold mode $_m"
+				;;
+			Antialias_Sample_Map=*)
+				_want_map=${_o#Antialias_Sample_Map=}
+				;;
+		esac
+	done
+	if [ -n "$_want_map" ]; then
+		[ -s "$_want_map" ] && grep -q "^Sample map: written to " "$_log" ||
+			fail "'$*': sample map $_want_map not written"
+		rm -f "$_want_map"
+	fi
+}
+
+# the render commands
+n=0
+grep '^ *build/povray/bin/povray ' "$readme" >commands.txt
+while read -r cmd; do
+	n=$((n + 1))
+	# shellcheck disable=SC2086
+	set -- $cmd
+	shift
+	args=
+	for a in "$@"; do
+		case "$a" in
+			+I*) a=+I$scene ;;
+			+W[0-9]*) a=+W48 ;;
+			+H[0-9]*) a=+H36 ;;
+			+O*) a=+Oout.png ;;
+		esac
+		args="$args $a"
+	done
+	rm -f out.png
+	# shellcheck disable=SC2086
+	if render "$POVRAY_PATCHED" command$n.log $args +FN && [ -s out.png ]; then
+		before=$failures
+		check_render command$n.log $args
+		[ "$failures" -eq "$before" ] && pass "README command: povray$args"
+	else
+		fail "README command: povray$args failed: $(tail -n 2 command$n.log | tr '\n' ' ')"
+	fi
+done <commands.txt
+[ "$n" -gt 0 ] || fail "README: no build/povray/bin/povray command"
+
+# the options table: a row's options start in the column of the rule under
+# the header and end at two spaces (or the end of the line: a long row has
+# its description on the next line); rows with nothing in that column
+# continue the description of the row above
+awk '
+	/^ *option \(add to the command\) / { head = 1; next }
+	head == 1 && /^ *-+ / { match($0, /-+/); start = RSTART; head = 2; next }
+	head == 2 && /^ *-+ / { exit }
+	head == 2 {
+		opt = substr($0, start)
+		sub(/  .*/, "", opt)
+		if (opt != "") print opt
+	}
+' "$readme" >options.txt
+rows=$(wc -l <options.txt)
+[ "$rows" -ge 5 ] || fail "README: options table not found or shorter than 5 rows ($rows)"
+n=0
+while read -r opts; do
+	n=$((n + 1))
+	rm -f out.png
+	# shellcheck disable=SC2086
+	if render "$POVRAY_PATCHED" option$n.log +I"$scene" +W48 +H36 +FN +Oout.png +WT2 $opts && [ -s out.png ]; then
+		before=$failures
+		# shellcheck disable=SC2086
+		check_render option$n.log $opts
+		[ "$failures" -eq "$before" ] && pass "README option: $opts"
+	else
+		fail "README option: '$opts' does not render: $(grep -v '^ *$' option$n.log | tail -n 2 | tr '\n' ' ')"
+	fi
+done <options.txt
+
+finish
