@@ -7,7 +7,8 @@
 #   (on a small scene: +I, +W, +H and +O are replaced);
 # - every row of the options table (the block under the header line
 #   "option (add to the command) ..." up to its closing rule) renders a small
-#   scene with those options added, and what the options name shows in the
+#   scene with those options added to the first command's (+A0.3 +AM4), and
+#   what the options name shows in the
 #   render: method 4 in POV-Ray's options and statistics, the preset (+AP,
 #   Antialias_Preset=) and threshold mode (+AT) in the statistics, the sample
 #   map file (Antialias_Sample_Map=) written.
@@ -68,8 +69,10 @@ check_render() {
 	fi
 }
 
-# the render commands
+# the render commands; the first one's own options (+A0.3 +AM4) are what
+# the rows of the options table are added to
 n=0
+base=
 grep '^ *build/povray/bin/povray ' "$readme" >commands.txt
 while read -r cmd; do
 	n=$((n + 1))
@@ -83,6 +86,8 @@ while read -r cmd; do
 			+W[0-9]*) a=+W48 ;;
 			+H[0-9]*) a=+H36 ;;
 			+O*) a=+Oout.png ;;
+			-D) ;;
+			*) [ "$n" -eq 1 ] && base="$base $a" ;;
 		esac
 		args="$args $a"
 	done
@@ -119,7 +124,7 @@ while read -r opts; do
 	n=$((n + 1))
 	rm -f out.png
 	# shellcheck disable=SC2086
-	if render "$POVRAY_PATCHED" option$n.log +I"$scene" +W48 +H36 +FN +Oout.png +WT2 $opts && [ -s out.png ]; then
+	if render "$POVRAY_PATCHED" option$n.log +I"$scene" +W48 +H36 +FN +Oout.png +WT2 $base $opts && [ -s out.png ]; then
 		before=$failures
 		# shellcheck disable=SC2086
 		check_render option$n.log $opts
