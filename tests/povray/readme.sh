@@ -69,6 +69,24 @@ check_render() {
 	fi
 }
 
+# try_row WHAT LOG OPTIONS ARGS...: render ARGS into out.png and check what
+# OPTIONS name
+try_row() {
+	_what=$1
+	_rlog=$2
+	_opts=$3
+	shift 3
+	rm -f out.png
+	if render "$POVRAY_PATCHED" "$_rlog" "$@" && [ -s out.png ]; then
+		_before=$failures
+		# shellcheck disable=SC2086
+		check_render "$_rlog" $_opts
+		[ "$failures" -eq "$_before" ] && pass "$_what"
+	else
+		fail "$_what: does not render: $(grep -v '^ *$' "$_rlog" | tail -n 2 | tr '\n' ' ')"
+	fi
+}
+
 # the render commands; the first one's own options (+A0.3 +AM4) are what
 # the rows of the options table are added to
 n=0
@@ -91,15 +109,8 @@ while read -r cmd; do
 		esac
 		args="$args $a"
 	done
-	rm -f out.png
 	# shellcheck disable=SC2086
-	if render "$POVRAY_PATCHED" command$n.log $args +FN && [ -s out.png ]; then
-		before=$failures
-		check_render command$n.log $args
-		[ "$failures" -eq "$before" ] && pass "README command: povray$args"
-	else
-		fail "README command: povray$args failed: $(tail -n 2 command$n.log | tr '\n' ' ')"
-	fi
+	try_row "README command: povray$args" command$n.log "$args" $args +FN
 done <commands.txt
 [ "$n" -gt 0 ] || fail "README: no build/povray/bin/povray command"
 
@@ -122,16 +133,8 @@ rows=$(wc -l <options.txt)
 n=0
 while read -r opts; do
 	n=$((n + 1))
-	rm -f out.png
 	# shellcheck disable=SC2086
-	if render "$POVRAY_PATCHED" option$n.log +I"$scene" +W48 +H36 +FN +Oout.png +WT2 $base $opts && [ -s out.png ]; then
-		before=$failures
-		# shellcheck disable=SC2086
-		check_render option$n.log $opts
-		[ "$failures" -eq "$before" ] && pass "README option: $opts"
-	else
-		fail "README option: '$opts' does not render: $(grep -v '^ *$' option$n.log | tail -n 2 | tr '\n' ' ')"
-	fi
+	try_row "README option: $opts" option$n.log "$opts" +I"$scene" +W48 +H36 +FN +Oout.png +WT2 $base $opts
 done <options.txt
 
 finish
