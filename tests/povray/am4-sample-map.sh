@@ -13,7 +13,7 @@ scene=$TEST_SCENES/edges.pov
 
 if render "$POVRAY_PATCHED" map.log +I"$scene" +W96 +H72 +FN +Oimg.png +A0.3 +AM4 +APpaper-tri Antialias_Sample_Map=map.png; then
 	most=$(sed -n 's/^Sample map: written to map.png (white = \([0-9]*\) samples)/\1/p' map.log)
-	extra=$(sed -n 's/^Rays\/Pxl: *[0-9.]* *Extra: *\([0-9.]*\)/\1/p' map.log | head -n 1)
+	extra=$(sed -n 's/^Rays\/Pxl: *[0-9.]* (primary [0-9.]*, extra \([0-9.]*\))$/\1/p' map.log | head -n 1)
 	size=$(image_size map.png)
 	chans=$(oiiotool --info -v map.png 2>/dev/null | grep -c 'channel list: Y')
 	# "Stats Avg: 17893.26 (of 65535)" -> the mean grey level in 0..1

@@ -13,8 +13,9 @@
 #     the pixels of an uninterrupted render (frame threshold mode: the
 #     presample pass is redone over the whole frame, so the threshold and
 #     every decision are the same).
-# The pass is read off POV-Ray's progress lines: "Rendered N of M pixels"
-# counts up to M in the presample pass and starts again in the render pass.
+# The pass is read off POV-Ray's progress lines: "Performing AA presample:
+# N of M pixels" in the presample pass, "Rendered N of M pixels" in the
+# render pass (patches/0007).
 . "${top_srcdir:-$(dirname "$0")/../..}/tests/povray/common.sh"
 
 require_patched
@@ -32,9 +33,11 @@ fi
 # progress LOG: prints "PASS LINES": the pass the last progress line belongs
 # to and how many progress lines that pass has shown so far
 progress() {
-	tr '\r' '\n' <"$1" | sed -n 's/.*Rendered \([0-9][0-9]*\) of [0-9][0-9]* pixels.*/\1/p' |
-		awk 'BEGIN { pass = 1; n = 0; last = -1 }
-		     { if ($1 < last) { pass++; n = 0 } n++; last = $1 }
+	tr '\r' '\n' <"$1" |
+		sed -n -e 's/.*Performing AA presample: \([0-9][0-9]*\) of [0-9][0-9]* pixels.*/1 \1/p' \
+			-e 's/.*Rendered \([0-9][0-9]*\) of [0-9][0-9]* pixels.*/2 \1/p' |
+		awk 'BEGIN { pass = 1; n = 0 }
+		     { if ($1 != pass) { pass = $1; n = 0 } n++ }
 		     END { print pass, n }'
 }
 
