@@ -29,6 +29,8 @@ const char *flipaa_status_string(flipaa_status status)
 	case FLIPAA_ERROR_ABORTED:   return "aborted by the trace callback";
 	case FLIPAA_ERROR_STRIDE:    return "output stride smaller than the tile";
 	case FLIPAA_ERROR_ISA:       return "requested instruction set is not available";
+	case FLIPAA_ERROR_IO:        return "a presample statistics file cannot be read or written";
+	case FLIPAA_ERROR_STATS:     return "a presample statistics file is malformed or not of this frame";
 	}
 	return "unknown status";
 }

@@ -168,7 +168,10 @@ typedef enum flipaa_status {
 	FLIPAA_ERROR_STATE     = 10, /* call out of order for the threshold mode */
 	FLIPAA_ERROR_ABORTED   = 11, /* the trace callback returned nonzero */
 	FLIPAA_ERROR_STRIDE    = 12, /* output stride smaller than the tile */
-	FLIPAA_ERROR_ISA       = 13  /* requested instruction set not available */
+	FLIPAA_ERROR_ISA       = 13, /* requested instruction set not available */
+	FLIPAA_ERROR_IO        = 14, /* a statistics file cannot be read or written */
+	FLIPAA_ERROR_STATS     = 15  /* a statistics file is malformed, of other
+	                                settings or another frame, or incomplete */
 } flipaa_status;
 
 /** English message for a status, never NULL ("unknown status" for values
@@ -438,6 +441,57 @@ int flipaa_refine_points(flipaa_refine refine, int i, int j, double u[16], doubl
  *  empty window or one outside 0..FLIPAA_MAX_DIM. */
 uint64_t flipaa_unique_primary_samples(flipaa_primary primary, const flipaa_rect *window);
 #endif /* FLIPAA_EXPERIMENTAL_API */
+
+/* ------------------------------------------------------------------------- */
+/* Presample statistics: one frame rendered in pieces                        */
+/* ------------------------------------------------------------------------- */
+/* In FRAME mode the threshold comes from two exact integers of the window,
+ * the sum of its pixels' pair-wise gradients and the number of pairs.  A
+ * frame cut into windows (strips on several machines) gets the threshold
+ * of the whole frame, bit for bit, like this:
+ *
+ *   for every window w:  presample w, flipaa_frame_finish_presample,
+ *                        flipaa_stats_save(frame_w, tag, "w.stats")
+ *   once:                flipaa_stats_merge({"1.stats", ...}, n, "all.stats")
+ *   for every window w:  presample w again (or keep frame_w),
+ *                        flipaa_frame_finish_presample_stats(frame_w, tag,
+ *                        "all.stats") instead of finish_presample, render w.
+ *
+ * The files are small text files (format in handoff.c, version
+ * FLIPAA_STATS_VERSION) with the image size, the settings that make the
+ * threshold (pattern, transmit, gamma, scale, floor, cap), the
+ * caller's tag (its name for scene and frame) and the integers of each
+ * window; a check sum ends them.  Errors name the problem in msg (msg_size
+ * bytes, may be NULL/0). */
+#define FLIPAA_STATS_VERSION 1
+#define FLIPAA_STATS_TAG_MAX 255       /* bytes; no control characters */
+#define FLIPAA_STATS_MAX_WINDOWS 4096
+
+/** Write the statistics of the frame's window (after the presample pass
+ *  ended) to path, through path.part and a rename.  @return FLIPAA_OK,
+ *  FLIPAA_ERROR_STATE (not FRAME mode or presample not finished),
+ *  FLIPAA_ERROR_STATS (bad tag), FLIPAA_ERROR_IO. */
+flipaa_status flipaa_stats_save(const flipaa_frame *frame, const char *tag, const char *path,
+                                char *msg, size_t msg_size);
+
+/** Combine files of the same frame (same image, settings and tag) into
+ *  one holding all their windows, which must not overlap; out_path "-" is
+ *  standard output.  @return FLIPAA_OK, FLIPAA_ERROR_IO, FLIPAA_ERROR_STATS. */
+flipaa_status flipaa_stats_merge(const char *const *paths, int npaths, const char *out_path,
+                                 char *msg, size_t msg_size);
+
+/** End the presample pass like flipaa_frame_finish_presample, but with the
+ *  threshold of the union of the file's windows.  The file must match the
+ *  frame (image, settings, tag); its windows must tile a rectangle holding
+ *  the frame's window; with FLIPAA_FLAG_BLOCK2X2 the window's edges must be
+ *  even or edges of that rectangle (so 2x2 decisions match the whole).
+ *  Where the file's
+ *  windows tile the frame's window, their integers must equal what this
+ *  presample measured (else the file is of another scene).  On any error
+ *  the frame cannot render.  @return FLIPAA_OK, FLIPAA_ERROR_STATE,
+ *  FLIPAA_ERROR_IO, FLIPAA_ERROR_STATS. */
+flipaa_status flipaa_frame_finish_presample_stats(flipaa_frame *frame, const char *tag, const char *path,
+                                                  char *msg, size_t msg_size);
 
 #ifdef __cplusplus
 }

@@ -190,6 +190,11 @@ struct flipaa_frame {
 
 	atomic_uint_fast64_t grad_sum;   /* exact: integer gradient units */
 	atomic_uint_fast64_t grad_count;
+
+	/* handoff.c: the whole frame's sums, from the presample statistics of
+	 * its windows; finish_presample takes the threshold from these */
+	int totals_given;
+	uint64_t given_sum, given_count;
 };
 
 /* frame.c: the frame's allocator (cfg->allocator or malloc) */

@@ -233,6 +233,10 @@ flipaa_status flipaa_frame_finish_presample(flipaa_frame *frame)
 	fa_scratch_free(&frame->cfg, &sc);
 	atomic_store(&frame->grad_sum, sum);
 	atomic_store(&frame->grad_count, count);
+	if (frame->totals_given) {
+		sum = frame->given_sum;
+		count = frame->given_count;
+	}
 	mean = count ? ((double)sum / (double)count) / FA_ENC_ONE : 0.0;
 	set_threshold(frame, clamp_threshold(frame, frame->cfg.threshold_scale * mean));
 	frame->presample_done = 1;

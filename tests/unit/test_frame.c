@@ -675,9 +675,9 @@ static void bad_input(void)
 	CHECK_STATUS(flipaa_presample(f, &r, tu_trace, NULL, NULL), FLIPAA_ERROR_STATE);
 	CHECK_STATUS(flipaa_frame_finish_presample(f), FLIPAA_ERROR_STATE);
 	flipaa_frame_destroy(f);
-	for (s = 0; s <= 13; s++)
+	for (s = 0; s <= 15; s++)
 		CHECK(strcmp(flipaa_status_string((flipaa_status)s), "unknown status") != 0);
-	CHECK(strcmp(flipaa_status_string((flipaa_status)14), "unknown status") == 0);
+	CHECK(strcmp(flipaa_status_string((flipaa_status)16), "unknown status") == 0);
 	CHECK(strcmp(flipaa_status_string((flipaa_status)-1), "unknown status") == 0);
 }
 
