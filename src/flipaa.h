@@ -493,6 +493,22 @@ flipaa_status flipaa_stats_merge(const char *const *paths, int npaths, const cha
 flipaa_status flipaa_frame_finish_presample_stats(flipaa_frame *frame, const char *tag, const char *path,
                                                   char *msg, size_t msg_size);
 
+/** Write the frame's presample samples (FRAME mode, after its presample
+ *  pass) to path: FLIPAA_SAMPLE_BYTES per sample plus a header.  A later
+ *  render of the same window loads them with flipaa_samples_load instead
+ *  of tracing them again.  @return FLIPAA_OK, FLIPAA_ERROR_STATE,
+ *  FLIPAA_ERROR_STATS (bad tag), FLIPAA_ERROR_IO. */
+flipaa_status flipaa_samples_save(const flipaa_frame *frame, const char *tag, const char *path,
+                                  char *msg, size_t msg_size);
+
+/** Fill the frame store from a samples file in place of flipaa_presample
+ *  on every tile; then end the presample pass as usual.  The file must be
+ *  of the same image, window, pattern, transmit, gamma and tag, whole and
+ *  undamaged.  @return FLIPAA_OK, FLIPAA_ERROR_STATE (not FRAME mode or
+ *  presample already ended), FLIPAA_ERROR_IO, FLIPAA_ERROR_STATS. */
+flipaa_status flipaa_samples_load(flipaa_frame *frame, const char *tag, const char *path,
+                                  char *msg, size_t msg_size);
+
 #ifdef __cplusplus
 }
 #endif

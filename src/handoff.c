@@ -670,3 +670,186 @@ out:
 	free(f.win);
 	return st;
 }
+
+/* ---- the samples of a presample pass ------------------------------------ */
+/* A presample-only run keeps its window's primary samples in a file and the
+ * render of the same window reads them instead of tracing them again.  The
+ * file is the frame store as it is (FLIPAA_SAMPLE_BYTES per sample, colour
+ * and encoded colour, native byte order) after a text header naming what
+ * the encoded colours and the store's layout depend on:
+ *
+ *     flipaa-presample-samples 1
+ *     image W H
+ *     window X0 Y0 X1 Y1
+ *     primary fliptri|flipquad
+ *     transmit 0|1
+ *     gamma G
+ *     tag TEXT
+ *     records N 32 little|big
+ *     <N records>
+ *     check HHHHHHHHHHHHHHHH            (FNV-1a 64 of everything before it)
+ */
+#define FA_SAMPLES_MAGIC "flipaa-presample-samples"
+
+static int little_endian(void)
+{
+	const uint16_t one = 1;
+	return *(const unsigned char *)&one == 1;
+}
+
+static int samples_header(const flipaa_frame *fr, const char *tag, fa_text *t)
+{
+	memset(t, 0, sizeof *t);
+	text_printf(t, "%s %d\n", FA_SAMPLES_MAGIC, FLIPAA_STATS_VERSION);
+	text_printf(t, "image %d %d\n", fr->width, fr->height);
+	text_printf(t, "window %d %d %d %d\n", fr->win.x0, fr->win.y0, fr->win.x1, fr->win.y1);
+	text_printf(t, "primary %s\n", primary_names[fr->cfg.primary]);
+	text_printf(t, "transmit %d\n", fr->cfg.use_transmit ? 1 : 0);
+	text_printf(t, "gamma %a\n", fr->cfg.gamma);
+	text_printf(t, "tag %s\n", tag);
+	text_printf(t, "records %zu %d %s\n", fr->store.count, FLIPAA_SAMPLE_BYTES, little_endian() ? "little" : "big");
+	if (t->failed) {
+		free(t->p);
+		t->p = NULL;
+		return 0;
+	}
+	return 1;
+}
+
+static uint64_t fnv1a64_more(uint64_t h, const void *p, size_t n)
+{
+	const unsigned char *c = (const unsigned char *)p;
+	size_t i;
+	for (i = 0; i < n; i++) {
+		h ^= c[i];
+		h *= 0x100000001b3ull;
+	}
+	return h;
+}
+
+flipaa_status flipaa_samples_save(const flipaa_frame *frame, const char *tag, const char *path,
+                                  char *msg, size_t msg_size)
+{
+	fa_text t;
+	FILE *fp;
+	char *tmp;
+	size_t n, bytes;
+	uint64_t h;
+	int ok;
+	if (!frame || !path)
+		return say(msg, msg_size, FLIPAA_ERROR_NULL, "no frame or file name");
+	if (!tag)
+		tag = "";
+	if (frame->cfg.threshold_mode != FLIPAA_THRESHOLD_FRAME || !frame->store.s)
+		return say(msg, msg_size, FLIPAA_ERROR_STATE, "presample samples exist only in the frame threshold mode");
+	if (!tag_valid(tag))
+		return say(msg, msg_size, FLIPAA_ERROR_STATS, "tag longer than %d bytes or holding control characters",
+		           FLIPAA_STATS_TAG_MAX);
+	if (!samples_header(frame, tag, &t))
+		return say(msg, msg_size, FLIPAA_ERROR_NOMEM, "out of memory");
+	bytes = frame->store.count * sizeof(fa_sample);
+	h = fnv1a64_more(fnv1a64(t.p, t.n), frame->store.s, bytes);
+	n = strlen(path) + 16;
+	tmp = (char *)malloc(n);
+	if (!tmp) {
+		free(t.p);
+		return say(msg, msg_size, FLIPAA_ERROR_NOMEM, "out of memory");
+	}
+	snprintf(tmp, n, "%s.part", path);
+	fp = fopen(tmp, "wb");
+	if (!fp) {
+		flipaa_status st = say(msg, msg_size, FLIPAA_ERROR_IO, "cannot write presample samples file '%s': %s",
+		                       tmp, strerror(errno));
+		free(tmp);
+		free(t.p);
+		return st;
+	}
+	ok = fwrite(t.p, 1, t.n, fp) == t.n;
+	ok = ok && fwrite(frame->store.s, 1, bytes, fp) == bytes;
+	ok = ok && fprintf(fp, "check %016" PRIx64 "\n", h) > 0;
+	ok = (fclose(fp) == 0) && ok;
+	free(t.p);
+	if (!ok || rename(tmp, path) != 0) {
+		flipaa_status st = say(msg, msg_size, FLIPAA_ERROR_IO, "cannot write presample samples file '%s': %s",
+		                       path, strerror(errno));
+		remove(tmp);
+		free(tmp);
+		return st;
+	}
+	free(tmp);
+	return FLIPAA_OK;
+}
+
+flipaa_status flipaa_samples_load(flipaa_frame *frame, const char *tag, const char *path,
+                                  char *msg, size_t msg_size)
+{
+	fa_text t;
+	FILE *fp;
+	char *head = NULL, check[64];
+	size_t bytes, got;
+	uint64_t h;
+	flipaa_status st = FLIPAA_OK;
+	if (!frame || !path)
+		return say(msg, msg_size, FLIPAA_ERROR_NULL, "no frame or file name");
+	if (!tag)
+		tag = "";
+	if (frame->cfg.threshold_mode != FLIPAA_THRESHOLD_FRAME || frame->presample_done)
+		return say(msg, msg_size, FLIPAA_ERROR_STATE,
+		           "presample samples replace the presample pass of the frame threshold mode");
+	if (!tag_valid(tag))
+		return say(msg, msg_size, FLIPAA_ERROR_STATS, "tag longer than %d bytes or holding control characters",
+		           FLIPAA_STATS_TAG_MAX);
+	if (!samples_header(frame, tag, &t))
+		return say(msg, msg_size, FLIPAA_ERROR_NOMEM, "out of memory");
+	fp = fopen(path, "rb");
+	if (!fp) {
+		st = say(msg, msg_size, FLIPAA_ERROR_IO, "cannot open presample samples file '%s': %s", path,
+		         strerror(errno));
+		goto out;
+	}
+	head = (char *)malloc(t.n + 1);
+	if (!head) {
+		st = say(msg, msg_size, FLIPAA_ERROR_NOMEM, "out of memory");
+		goto out;
+	}
+	got = fread(head, 1, t.n, fp);
+	if (got != t.n || memcmp(head, t.p, t.n) != 0) {
+		/* name the first line that differs */
+		size_t i = 0, ls = 0;
+		const char *nl;
+		while (i < got && i < t.n && head[i] == t.p[i]) {
+			if (head[i] == '\n')
+				ls = i + 1;
+			i++;
+		}
+		nl = (const char *)memchr(t.p + ls, '\n', t.n - ls);
+		if (got < 24 || memcmp(head, FA_SAMPLES_MAGIC, strlen(FA_SAMPLES_MAGIC)) != 0)
+			st = say(msg, msg_size, FLIPAA_ERROR_STATS, "'%s' is not a presample samples file", path);
+		else
+			st = say(msg, msg_size, FLIPAA_ERROR_STATS, "presample samples file '%s' is not of this render: "
+			         "this render expects '%.*s' there", path, (int)(nl ? nl - (t.p + ls) : 0), t.p + ls);
+		goto out;
+	}
+	bytes = frame->store.count * sizeof(fa_sample);
+	if (fread(frame->store.s, 1, bytes, fp) != bytes ||
+	    !fgets(check, sizeof check, fp) || fgetc(fp) != EOF) {
+		st = say(msg, msg_size, FLIPAA_ERROR_STATS, "presample samples file '%s' is cut short or too long", path);
+		goto out;
+	}
+	h = fnv1a64_more(fnv1a64(t.p, t.n), frame->store.s, bytes);
+	{
+		char want[64];
+		snprintf(want, sizeof want, "check %016" PRIx64 "\n", h);
+		if (strcmp(check, want) != 0)
+			st = say(msg, msg_size, FLIPAA_ERROR_STATS,
+			         "presample samples file '%s': check sum does not match (the file was changed or damaged)", path);
+	}
+out:
+	if (st != FLIPAA_OK && frame->store.s)
+		memset(frame->store.s, 0, frame->store.count * sizeof(fa_sample));
+	if (fp)
+		fclose(fp);
+	free(head);
+	free(t.p);
+	return st;
+}

@@ -283,6 +283,95 @@ static void refusals(void)
 	free(img);
 }
 
+/* Counts primary rays. */
+typedef struct counting {
+	tu_scene sc;
+	long primary;
+} counting;
+
+static int count_trace(const flipaa_trace_args *a)
+{
+	counting *c = (counting *)a->user;
+	if (a->kind == FLIPAA_RAYS_PRIMARY)
+		c->primary += a->active;
+	return tu_trace(&(flipaa_trace_args){ a->valid, a->x, a->y, a->r, a->g, a->b, a->f, a->t, a->kind, a->active, &c->sc });
+}
+
+/* The samples of a presample-only run, loaded by the render of the same
+ * strip: the image of the whole frame without tracing a primary ray. */
+static void samples_files(void)
+{
+	flipaa_config cfg;
+	tu_scene sc = { 0, 6.0 };
+	flipaa_rect whole = { 0, 0, W, H }, top = { 0, 0, W, 36 }, bottom = { 0, 36, W, H }, other = { 0, 0, W, 34 };
+	float *ref = calloc((size_t)W * H * 5, sizeof(float));
+	float *img = calloc((size_t)W * H * 5, sizeof(float));
+	const char *both[2];
+	char msg[1024];
+	double t;
+	flipaa_frame *f;
+	int k, x, y;
+	flipaa_config_preset(&cfg, FLIPAA_PRESET_FAST);
+	CHECK_STATUS(render_window(&cfg, &whole, &sc, "scene", NULL, ref, &t, msg, sizeof msg), FLIPAA_OK);
+	for (k = 0; k < 2; k++) {
+		const flipaa_rect *r = k ? &bottom : &top;
+		CHECK_STATUS(flipaa_frame_create(&cfg, W, H, r, &f), FLIPAA_OK);
+		CHECK_STATUS(flipaa_presample(f, r, tu_trace, &sc, NULL), FLIPAA_OK);
+		CHECK_STATUS(flipaa_frame_finish_presample(f), FLIPAA_OK);
+		CHECK_STATUS(flipaa_stats_save(f, "scene", tmp_path(k ? "s1.stats" : "s0.stats"), msg, sizeof msg), FLIPAA_OK);
+		CHECK_STATUS(flipaa_samples_save(f, "scene", tmp_path(k ? "s1.samples" : "s0.samples"), msg, sizeof msg),
+		             FLIPAA_OK);
+		flipaa_frame_destroy(f);
+	}
+	both[0] = tmp_path("s0.stats");
+	both[1] = tmp_path("s1.stats");
+	CHECK_STATUS(flipaa_stats_merge(both, 2, tmp_path("s.stats"), msg, sizeof msg), FLIPAA_OK);
+	for (k = 0; k < 2; k++) {
+		const flipaa_rect *r = k ? &bottom : &top;
+		counting c = { { 0, 6.0 }, 0 };
+		CHECK_STATUS(flipaa_frame_create(&cfg, W, H, r, &f), FLIPAA_OK);
+		CHECK_STATUS(flipaa_samples_load(f, "scene", tmp_path(k ? "s1.samples" : "s0.samples"), msg, sizeof msg),
+		             FLIPAA_OK);
+		CHECK_STATUS(flipaa_frame_finish_presample_stats(f, "scene", tmp_path("s.stats"), msg, sizeof msg), FLIPAA_OK);
+		for (y = r->y0; y < r->y1; y += 8)
+			for (x = 0; x < W; x += 16) {
+				flipaa_rect tl = { x, y, x + 16 < W ? x + 16 : W, y + 8 < r->y1 ? y + 8 : r->y1 };
+				CHECK_STATUS(flipaa_render_tile(f, &tl, count_trace, &c, img + ((size_t)y * W + x) * 5,
+				                                (size_t)W * 5, NULL, 0, NULL), FLIPAA_OK);
+			}
+		CHECK(c.primary == 0);
+		flipaa_frame_destroy(f);
+	}
+	CHECK(memcmp(img, ref, (size_t)W * H * 5 * sizeof(float)) == 0);
+	/* another window, another tag, damage */
+	CHECK_STATUS(flipaa_frame_create(&cfg, W, H, &other, &f), FLIPAA_OK);
+	CHECK_REFUSED(flipaa_samples_load(f, "scene", tmp_path("s0.samples"), msg, sizeof msg), FLIPAA_ERROR_STATS,
+	              "expects 'window 0 0 90 34'");
+	flipaa_frame_destroy(f);
+	CHECK_STATUS(flipaa_frame_create(&cfg, W, H, &top, &f), FLIPAA_OK);
+	CHECK_REFUSED(flipaa_samples_load(f, "frame 2", tmp_path("s0.samples"), msg, sizeof msg), FLIPAA_ERROR_STATS,
+	              "expects 'tag frame 2'");
+	{
+		FILE *fp = fopen(tmp_path("s0.samples"), "r+b");
+		int byte;
+		fseek(fp, 400, SEEK_SET);
+		byte = fgetc(fp);
+		fseek(fp, 400, SEEK_SET);
+		fputc(byte ^ 1, fp);
+		fclose(fp);
+	}
+	CHECK_REFUSED(flipaa_samples_load(f, "scene", tmp_path("s0.samples"), msg, sizeof msg), FLIPAA_ERROR_STATS,
+	              "check sum");
+	truncate_file(tmp_path("s.stats"), tmp_path("s1.samples"), "window");
+	CHECK_REFUSED(flipaa_samples_load(f, "scene", tmp_path("s1.samples"), msg, sizeof msg), FLIPAA_ERROR_STATS,
+	              "not a presample samples file");
+	CHECK_REFUSED(flipaa_samples_load(f, "scene", tmp_path("none.samples"), msg, sizeof msg), FLIPAA_ERROR_IO,
+	              "cannot open");
+	flipaa_frame_destroy(f);
+	free(ref);
+	free(img);
+}
+
 int main(void)
 {
 	static const flipaa_preset presets[] = { FLIPAA_PRESET_FAST, FLIPAA_PRESET_HIGH, FLIPAA_PRESET_PAPER_TRI,
@@ -307,6 +396,7 @@ int main(void)
 	printf("%d splits pixel-identical to the whole frame; %d pieces alone would have another threshold\n",
 	       cases, own_differs);
 	refusals();
+	samples_files();
 	{
 		char cmd[300];
 		snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
