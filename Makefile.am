@@ -36,5 +36,6 @@ include $(srcdir)/tests/povray.am
 include $(srcdir)/tests/regress.am
 include $(srcdir)/patches/povray.am
 include $(srcdir)/povray-scenes/corpus.am
+include $(srcdir)/farm/local.am
 
 .PHONY: $(PHONY_TARGETS)

@@ -13,7 +13,7 @@ set -eu
 PACKAGES="build-essential autoconf automake libtool pkg-config \
   libopenimageio-dev openimageio-tools python3-openimageio python3-numpy \
   python3-matplotlib ccache clang valgrind curl dpkg-dev \
-  povray povray-includes povray-examples"
+  povray povray-includes povray-examples parallel"
 
 here=$(cd "$(dirname "$0")/.." && pwd)
 
