@@ -5,6 +5,7 @@
 # Usage: build-povray.sh --srcdir TOP_SRCDIR --builddir TOP_BUILDDIR
 #                        [--sanitize address|thread]
 #        build-povray.sh --list-patches
+#        build-povray.sh --fetch-only   (steps 1 and 2; prints the .dsc)
 #
 # --list-patches prints the patch files patches/series names, in order, one
 # a line, and exits (patches/povray.am takes the list from here).
@@ -26,7 +27,8 @@
 #      configure (redone whenever the series, a patch or this script change);
 #   4. make, through ccache with a cache directory outside the clone;
 #   5. write TOP_BUILDDIR/build/povray/bin/povray, a wrapper that runs the
-#      binary from the tree with Debian's include files.
+#      binary from the tree with Debian's include files, and put
+#      povray-farm and flipaa-stats beside it.
 #
 # Nothing in the configured tree names the clone's path: libflipaa is copied
 # to flipaa/ inside the POV-Ray tree and configure is given that relative
@@ -46,13 +48,15 @@ srcdir=
 builddir=
 sanitize=
 list_patches=no
+fetch_only=no
 while [ $# -gt 0 ]; do
 	case "$1" in
 		--srcdir) srcdir=$2; shift 2 ;;
 		--builddir) builddir=$2; shift 2 ;;
 		--sanitize) sanitize=$2; shift 2 ;;
 		--list-patches) list_patches=yes; shift ;;
-		-h|--help) sed -n '2,41p' "$0"; exit 0 ;;
+		--fetch-only) fetch_only=yes; shift ;;
+		-h|--help) sed -n '2,43p' "$0"; exit 0 ;;
 		*) echo "build-povray.sh: unknown argument '$1'" >&2; exit 2 ;;
 	esac
 done
@@ -89,7 +93,10 @@ ccache_dir=${FLIPAA_CCACHE_DIR:-$cache/ccache}
 jobs=${FLIPAA_JOBS:-2}
 
 compiled_by="flipaa patch series (patches/build-povray.sh)"
-configure_args="--disable-optimiz --without-libsdl --without-x --with-boost-thread=boost_thread --with-libflipaa=flipaa"
+# --prefix=/usr --sysconfdir=/etc as Debian's package: the binary reads
+# Debian's /etc/povray/3.7/povray.conf (I/O and shell-out restrictions) and
+# its permitted paths name /usr/share/povray-3.7 (only vfe/ sees these)
+configure_args="--prefix=/usr --sysconfdir=/etc --disable-optimiz --without-libsdl --without-x --with-boost-thread=boost_thread --with-libflipaa=flipaa"
 configure_cxxflags=-O2
 configure_ldflags=
 case "$sanitize" in
@@ -173,6 +180,11 @@ for f in "$dsc:$sha_dsc" "$orig:$sha_orig" "$debtar:$sha_debtar"; do
 		mv "$srccache/$name.part" "$srccache/$name"
 	fi
 done
+
+if [ "$fetch_only" = yes ]; then
+	echo "$srccache/$dsc"
+	exit 0
+fi
 
 # ---------------------------------------------------------------------------
 # 3. extract, patch, prebuild, configure
@@ -307,5 +319,12 @@ export POVINI
 exec "$here/../povray-3.7.0.10/unix/povray" "$@"
 EOF
 chmod +x "$out/bin/povray"
+# povray-farm and its reduce tool beside the wrapper, where povray-farm
+# looks for them
+cp "$srcdir/farm/povray-farm" "$out/bin/povray-farm"
+chmod +x "$out/bin/povray-farm"
+if [ -x "$builddir/src/flipaa-stats" ]; then
+	cp "$builddir/src/flipaa-stats" "$out/bin/flipaa-stats"
+fi
 
 say "done: $out/bin/povray"
