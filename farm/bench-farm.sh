@@ -20,7 +20,8 @@ preset=${4:-fast}
 work=$(mktemp -d "${TMPDIR:-/tmp}/flipaa-bench-farm.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 cd "$work"
-printf 'Library_Path=/usr/share/povray-3.7/include\n' >bench.ini
+# the default scene wraps Debian's example, found through the library path
+printf 'Library_Path=/usr/share/povray-3.7/include\nLibrary_Path=/usr/share/povray-3.7/scenes/advanced\n' >bench.ini
 POVINI=$work/bench.ini
 export POVINI
 
@@ -48,7 +49,9 @@ for run in "2 1" "2 2" "4 2"; do
 	"$bin/povray-farm" --strips "$n" --jobs "$j" --keep -- $opts +Ofarm$n-$j.png >farm$n-$j.log 2>&1
 	t1=$(now)
 	wall=$(echo "$t1 - $t0" | bc)
-	state=$(ls -d .povray-farm-farm$n-$j-*)
+	for d in .povray-farm-farm$n-$j-*; do
+		[ -d "$d" ] && state=$d
+	done
 	rays=$(rays_of "$state"/strip-*-presample.log "$state"/strip-*-render.log)
 	cmp -s one.png farm$n-$j.png || idiff -q -fail 0 one.png farm$n-$j.png >/dev/null ||
 		echo "bench-farm: farm$n-$j.png differs from one.png" >&2
@@ -56,5 +59,5 @@ for run in "2 1" "2 2" "4 2"; do
 		"$(echo "$wall / $one" | bc -l)" "$rays" "$(echo "$rays / $one_rays" | bc -l)"
 	sed -n 's/.*\(reduce done in [0-9.]* s\).*(\(.*\))/  \1 (\2)/p; s/.*\(stitch done in [0-9.]* s\).*/  \1/p' "$state/progress"
 	echo "  samples files: $(du -cb "$state"/strip-*.samples | tail -n 1 | cut -f1) bytes ($(echo "$(du -cb "$state"/strip-*.samples | tail -n 1 | cut -f1) / ($w * $h)" | bc -l | cut -c1-5) per pixel)"
-	rm -rf "$state"
+	rm -rf "$state" "$state"-strip-*
 done
