@@ -176,35 +176,51 @@ static void header_from_frame(const flipaa_frame *fr, fa_stats_file *f)
 	f->cap = fr->cfg.threshold_cap;
 }
 
-/* Write text to path through a temporary name, so that a reader never
- * sees half a file. */
-static flipaa_status write_file(const char *path, const fa_text *t, char *msg, size_t msg_size)
+/* Files are written to path.part and renamed when whole, so that a reader
+ * never sees half a file.  part_open gives the open file and *tmp (free it
+ * with part_close, which also closes, renames or removes). */
+static FILE *part_open(const char *path, const char *what, char **tmp, flipaa_status *st,
+                       char *msg, size_t msg_size)
 {
 	size_t n = strlen(path) + 16;
-	char *tmp = (char *)malloc(n);
 	FILE *fp;
-	int ok;
-	if (!tmp)
-		return say(msg, msg_size, FLIPAA_ERROR_NOMEM, "out of memory");
-	snprintf(tmp, n, "%s.part", path);
-	fp = fopen(tmp, "wb");
-	if (!fp) {
-		flipaa_status st = say(msg, msg_size, FLIPAA_ERROR_IO, "cannot write presample statistics file '%s': %s",
-		                       tmp, strerror(errno));
-		free(tmp);
-		return st;
+	*tmp = (char *)malloc(n);
+	if (!*tmp) {
+		*st = say(msg, msg_size, FLIPAA_ERROR_NOMEM, "out of memory");
+		return NULL;
 	}
-	ok = fwrite(t->p, 1, t->n, fp) == t->n;
+	snprintf(*tmp, n, "%s.part", path);
+	fp = fopen(*tmp, "wb");
+	if (!fp) {
+		*st = say(msg, msg_size, FLIPAA_ERROR_IO, "cannot write %s '%s': %s", what, *tmp, strerror(errno));
+		free(*tmp);
+		*tmp = NULL;
+	}
+	return fp;
+}
+
+static flipaa_status part_close(FILE *fp, char *tmp, const char *path, const char *what, int ok,
+                                char *msg, size_t msg_size)
+{
+	flipaa_status st = FLIPAA_OK;
 	ok = (fclose(fp) == 0) && ok;
 	if (!ok || rename(tmp, path) != 0) {
-		flipaa_status st = say(msg, msg_size, FLIPAA_ERROR_IO, "cannot write presample statistics file '%s': %s",
-		                       path, strerror(errno));
+		st = say(msg, msg_size, FLIPAA_ERROR_IO, "cannot write %s '%s': %s", what, path, strerror(errno));
 		remove(tmp);
-		free(tmp);
-		return st;
 	}
 	free(tmp);
-	return FLIPAA_OK;
+	return st;
+}
+
+static flipaa_status write_file(const char *path, const fa_text *t, char *msg, size_t msg_size)
+{
+	static const char what[] = "presample statistics file";
+	flipaa_status st;
+	char *tmp;
+	FILE *fp = part_open(path, what, &tmp, &st, msg, msg_size);
+	if (!fp)
+		return st;
+	return part_close(fp, tmp, path, what, fwrite(t->p, 1, t->n, fp) == t->n, msg, msg_size);
 }
 
 /* ---- reading ------------------------------------------------------------ */
@@ -730,11 +746,13 @@ static uint64_t fnv1a64_more(uint64_t h, const void *p, size_t n)
 flipaa_status flipaa_samples_save(const flipaa_frame *frame, const char *tag, const char *path,
                                   char *msg, size_t msg_size)
 {
+	static const char what[] = "presample samples file";
 	fa_text t;
 	FILE *fp;
 	char *tmp;
-	size_t n, bytes;
+	size_t bytes;
 	uint64_t h;
+	flipaa_status st;
 	int ok;
 	if (!frame || !path)
 		return say(msg, msg_size, FLIPAA_ERROR_NULL, "no frame or file name");
@@ -749,35 +767,16 @@ flipaa_status flipaa_samples_save(const flipaa_frame *frame, const char *tag, co
 		return say(msg, msg_size, FLIPAA_ERROR_NOMEM, "out of memory");
 	bytes = frame->store.count * sizeof(fa_sample);
 	h = fnv1a64_more(fnv1a64(t.p, t.n), frame->store.s, bytes);
-	n = strlen(path) + 16;
-	tmp = (char *)malloc(n);
-	if (!tmp) {
-		free(t.p);
-		return say(msg, msg_size, FLIPAA_ERROR_NOMEM, "out of memory");
-	}
-	snprintf(tmp, n, "%s.part", path);
-	fp = fopen(tmp, "wb");
+	fp = part_open(path, what, &tmp, &st, msg, msg_size);
 	if (!fp) {
-		flipaa_status st = say(msg, msg_size, FLIPAA_ERROR_IO, "cannot write presample samples file '%s': %s",
-		                       tmp, strerror(errno));
-		free(tmp);
 		free(t.p);
 		return st;
 	}
 	ok = fwrite(t.p, 1, t.n, fp) == t.n;
 	ok = ok && fwrite(frame->store.s, 1, bytes, fp) == bytes;
 	ok = ok && fprintf(fp, "check %016" PRIx64 "\n", h) > 0;
-	ok = (fclose(fp) == 0) && ok;
 	free(t.p);
-	if (!ok || rename(tmp, path) != 0) {
-		flipaa_status st = say(msg, msg_size, FLIPAA_ERROR_IO, "cannot write presample samples file '%s': %s",
-		                       path, strerror(errno));
-		remove(tmp);
-		free(tmp);
-		return st;
-	}
-	free(tmp);
-	return FLIPAA_OK;
+	return part_close(fp, tmp, path, what, ok, msg, msg_size);
 }
 
 flipaa_status flipaa_samples_load(flipaa_frame *frame, const char *tag, const char *path,
