@@ -39,7 +39,8 @@ const char *flipaa_status_string(flipaa_status status)
 /* Names: the one list of each                                               */
 /* ------------------------------------------------------------------------- */
 static const char *const preset_names[FLIPAA_PRESET_COUNT] = {
-	"paper-tri", "paper-quad", "fast", "high", "tree"
+	"paper-tri", "paper-quad", "fast", "high", "tree", "fast-noise", "tree-noise",
+	"fast-edge"
 };
 static const char *const threshold_mode_names[FLIPAA_THRESHOLD_MODE_COUNT] = {
 	"frame", "previous", "fixed"
@@ -148,6 +149,9 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 	case FLIPAA_PRESET_FAST:
 	case FLIPAA_PRESET_HIGH:
 	case FLIPAA_PRESET_TREE:
+	case FLIPAA_PRESET_FAST_NOISE:
+	case FLIPAA_PRESET_TREE_NOISE:
+	case FLIPAA_PRESET_FAST_EDGE:
 		/* Tuned on dense-field playback of nine Debian example scenes and
 		 * confirmed in POV-Ray on the corpus (README, "How the presets were
 		 * chosen"): decisions per aligned 2x2 block catch what one pixel's
@@ -163,7 +167,7 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 		cfg->threshold_floor = 6.0 / 255.0;
 		cfg->primary_weight = 0.5;
 		cfg->flags = FLIPAA_FLAG_BLOCK2X2;
-		if (preset == FLIPAA_PRESET_TREE) {
+		if (preset == FLIPAA_PRESET_TREE || preset == FLIPAA_PRESET_TREE_NOISE) {
 			/* tree: fast's detection, then hierarchical refinement to
 			 * cells of 1/4 px (POV-Ray's +R3, as method 2), dividing the
 			 * cells whose corners differ by over 3 x the threshold; ahead
@@ -172,7 +176,8 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 			cfg->refine = FLIPAA_REFINE_TREE;
 			cfg->escalate = FLIPAA_REFINE_NONE;
 			cfg->escalate_scale = 3.0;
-		} else if (preset == FLIPAA_PRESET_FAST) {
+		} else if (preset == FLIPAA_PRESET_FAST || preset == FLIPAA_PRESET_FAST_NOISE ||
+		           preset == FLIPAA_PRESET_FAST_EDGE) {
 			/* fast: only the quadrants that two nearby samples differing
 			 * by over 3 x the threshold run through.  Against whole-pixel
 			 * escalation at 4 x the seven samples' range: +1.1 dB median
@@ -187,6 +192,10 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 			cfg->escalate_scale = 2.0;
 			cfg->threshold_floor = 3.0 / 255.0;
 		}
+		if (preset == FLIPAA_PRESET_FAST_NOISE || preset == FLIPAA_PRESET_TREE_NOISE)
+			cfg->flags |= FLIPAA_FLAG_NOISE;
+		if (preset == FLIPAA_PRESET_FAST_EDGE)
+			cfg->flags |= FLIPAA_FLAG_EDGE;
 		break;
 	}
 	return FLIPAA_OK;

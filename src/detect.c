@@ -73,6 +73,9 @@ void fa_decide(const flipaa_frame *fr, const fa_store *st, const flipaa_rect *de
 			}
 		}
 	}
-	if (cfg->flags & FLIPAA_FLAG_BLOCK2X2)
+	if (cfg->flags & FLIPAA_FLAG_BLOCK2X2) {
 		decide_blocks(decide, sc->decision);
+		if (cfg->flags & FLIPAA_FLAG_NOISE)
+			fa_noise_blocks(fr, st, decide, sc->decision);
+	}
 }

@@ -209,7 +209,10 @@ typedef enum flipaa_threshold_mode {
 #define FLIPAA_THRESHOLD_MODE_COUNT 3
 
 /** Option bits of flipaa_config.flags (0x2 was a detection flag that
- *  measured no better; it is not reused). */
+ *  measured no better; it is not reused).  FLIPAA_FLAG_NOISE and
+ *  FLIPAA_FLAG_EDGE are on in no preset but their own (fast-noise,
+ *  tree-noise, fast-edge): measured, they did not move every scene's curve
+ *  (HACKING, "Noise and edges"). */
 #define FLIPAA_FLAG_BLOCK2X2  0x1u /* refine all of an aligned 2x2 pixel block
                                       when any of its pixels exceeds */
 #define FLIPAA_FLAG_QUADRANTS 0x4u /* escalate per pixel quadrant: only the
@@ -218,13 +221,20 @@ typedef enum flipaa_threshold_mode {
                                       of the escalation pattern, and a refined
                                       pixel is the mean of its quadrants'
                                       means (a stratified box filter) */
-#define FLIPAA_FLAG_NOISE     0x8u /* FLIPAA_REFINE_TREE: a cell whose four
-                                      sub-cells all still differ is treated
-                                      as noise or texture and not divided
-                                      further (an edge crosses at most three);
-                                      without the tree it does nothing, as
-                                      FLIPAA_FLAG_QUADRANTS does with it */
-#define FLIPAA_FLAGS_ALL      0xdu
+#define FLIPAA_FLAG_NOISE     0x8u /* samples that do not fit one edge (no two
+                                      levels: noise, a ramp, fine texture) are
+                                      not refined further: with
+                                      FLIPAA_FLAG_BLOCK2X2 such a block refines
+                                      only its own exceeding pixels, such a
+                                      refined pixel does not escalate, and
+                                      FLIPAA_REFINE_TREE does not divide such
+                                      cells */
+#define FLIPAA_FLAG_EDGE      0x10u /* FLIPAA_FLAG_QUADRANTS or whole-pixel
+                                      refinement: a refined pixel whose samples
+                                      fit one straight edge is resolved from
+                                      the edge's coverage of it instead of the
+                                      box filter (Iourcha et al. 2009) */
+#define FLIPAA_FLAGS_ALL      0x1du
 
 /** Instruction sets of the kernels; names "auto", "scalar", "sse2",
  *  "sse41" (flipaa_isa_name). */
@@ -236,17 +246,20 @@ typedef enum flipaa_isa {
 } flipaa_isa;
 #define FLIPAA_ISA_COUNT 4
 
-/** Named presets, names "paper-tri", "paper-quad", "fast", "high"
- *  (flipaa_preset_name).  The PAPER_* ones follow the paper as written;
+/** Named presets, names "paper-tri", "paper-quad", "fast", "high", "tree",
+ *  "fast-noise", "tree-noise", "fast-edge" (flipaa_preset_name).  The PAPER_* ones follow the paper as written;
  *  the others are this project's tuned settings (see README). */
 typedef enum flipaa_preset {
 	FLIPAA_PRESET_PAPER_TRI  = 0, /* FLIPTRI + RGSS-4, frame mean x1 */
 	FLIPAA_PRESET_PAPER_QUAD = 1, /* FLIPQUAD + N-rooks-16, frame mean x1 */
 	FLIPAA_PRESET_FAST       = 2, /* tuned default */
 	FLIPAA_PRESET_HIGH       = 3, /* tuned high quality */
-	FLIPAA_PRESET_TREE       = 4  /* fast's detection, hierarchical refinement */
+	FLIPAA_PRESET_TREE       = 4, /* fast's detection, hierarchical refinement */
+	FLIPAA_PRESET_FAST_NOISE = 5, /* fast + FLIPAA_FLAG_NOISE */
+	FLIPAA_PRESET_TREE_NOISE = 6, /* tree + FLIPAA_FLAG_NOISE */
+	FLIPAA_PRESET_FAST_EDGE  = 7  /* fast + FLIPAA_FLAG_EDGE */
 } flipaa_preset;
-#define FLIPAA_PRESET_COUNT 5
+#define FLIPAA_PRESET_COUNT 8
 
 /** Optional allocator (zstd's customMem idea); NULL alloc = malloc/free.
  *  Tests use it to inject allocation failures. */

@@ -275,6 +275,27 @@ void fa_row_gradients(const flipaa_frame *fr, const fa_store *st, int x0, int j,
 void fa_decide(const flipaa_frame *fr, const fa_store *st, const flipaa_rect *decide,
                const flipaa_rect *mean_of, fa_scratch *sc, uint64_t *gsum, uint64_t *gcount);
 
+/* ---- noise.c: the noise test (FLIPAA_FLAG_NOISE) ----------------------- */
+/* Nonzero if the n finite samples s[0..n-1] look like noise (or a ramp)
+ * rather than one edge; 0 if some sample is non-finite. */
+int fa_noise_like(const fa_sample *const *s, int n);
+/* After the 2x2 block decisions: the blocks of `decide` whose samples look
+ * like noise are not refined as a whole (FA_DECIDE_BLOCK cleared). */
+void fa_noise_blocks(const flipaa_frame *fr, const fa_store *st, const flipaa_rect *decide,
+                     uint8_t *decision);
+
+/* ---- resolve_edge.c: edge-directed reconstruction (FLIPAA_FLAG_EDGE) ---- */
+#define FA_EDGE_MAX (4 + 16 + 16)
+/* The samples of one refined pixel with their positions (u, v) in it. */
+typedef struct fa_edge_set {
+	int n;
+	double u[FA_EDGE_MAX], v[FA_EDGE_MAX];
+	fa_sample s[FA_EDGE_MAX];
+} fa_edge_set;
+/* If the samples fit one straight edge, the pixel's colour from the edge's
+ * coverage into out and 1; else 0 (keep the box filter). */
+int fa_edge_resolve(const fa_edge_set *es, float out[5]);
+
 /* ---- refine.c: refinement strategies ------------------------------------ */
 /* A pixel to refine, as the tile gathered it. */
 typedef struct fa_pixel {

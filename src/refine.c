@@ -45,6 +45,49 @@ static void set_refine_lane(const flipaa_frame *fr, fa_packet *p, int l, int i, 
 	p->y[l] = j - 0.5 + v[s] + dv;
 }
 
+/* FLIPAA_FLAG_EDGE: collect a refined pixel's samples with their positions
+ * in it (resolve_edge.c) */
+static void edge_primaries(const flipaa_frame *fr, const fa_pixel *px, fa_edge_set *es)
+{
+	fa_ref refs[4];
+	int k = fa_pixel_refs(fr->cfg.primary, px->i, px->j, refs), s;
+	es->n = 0;
+	for (s = 0; s < k; s++) {
+		double x, y;
+		fa_sample_position(fr->cfg.primary, &refs[s], &x, &y);
+		es->u[es->n] = x - (px->i - 0.5);
+		es->v[es->n] = y - (px->j - 0.5);
+		es->s[es->n] = *px->prim[s];
+		es->n++;
+	}
+}
+
+static void edge_add(fa_edge_set *es, int i, int j, const fa_packet *p, int l, const fa_sample *smp)
+{
+	if (es->n >= FA_EDGE_MAX)
+		return;
+	es->u[es->n] = p->x[l] - (i - 0.5);
+	es->v[es->n] = p->y[l] - (j - 0.5);
+	es->s[es->n] = *smp;
+	es->n++;
+}
+
+/* Where the samples fit one edge, its coverage replaces the box filter:
+ * the colour weighs as many samples as the pixel has (the sample map's
+ * count), the primaries included */
+static void edge_result(const fa_edge_set *es, fa_refined *out)
+{
+	float c[5];
+	int ch;
+	if (!fa_edge_resolve(es, c))
+		return;
+	for (ch = 0; ch < 5; ch++)
+		out->sum[ch] = c[ch] * (float)es->n;
+	out->weight = (float)es->n;
+	out->samples = es->n;
+	out->own_primaries = 1;
+}
+
 static unsigned rays_kind(int level)
 {
 	return level == 1 ? FLIPAA_RAYS_REFINE : FLIPAA_RAYS_ESCALATE;
@@ -64,7 +107,8 @@ typedef struct fa_whole {
 /* Trace one level of pixel (i, j) with `pattern`: adds each packet's sum to
  * sum[] and the finite samples to the count and range of w. */
 static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, int i, int j,
-                                 flipaa_refine pattern, int level, float sum[5], fa_whole *w)
+                                 flipaa_refine pattern, int level, float sum[5], fa_whole *w,
+                                 fa_sample *keep, int *nkeep)
 {
 	double u[16], v[16], stratum;
 	int n = fa_refine_points(pattern, i, j, u, v, &stratum), base, l, ch;
@@ -78,6 +122,8 @@ static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, in
 			return FLIPAA_ERROR_ABORTED;
 		for (l = 0; l < 4; l++) {
 			fa_fill_sample(fr, &smp[l], &p, l);
+			if (keep)
+				keep[(*nkeep)++] = smp[l];
 			for (ch = 0; ch < 5; ch++)
 				lane[l][ch] = smp[l].bad ? 0.0f : smp[l].c[ch];
 			if (smp[l].bad) {
@@ -98,28 +144,44 @@ static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, in
 	return FLIPAA_OK;
 }
 
+/* FLIPAA_FLAG_NOISE: the pixel's primary and first-level samples do not
+ * fit one edge (noise.c), so a second level would only average noise */
+static int noise_like_pixel(const fa_pixel *px, const fa_sample *first, int nfirst)
+{
+	const fa_sample *all[FA_QSLOTS];
+	int s, n = 0;
+	for (s = 0; s < px->k; s++)
+		all[n++] = px->prim[s];
+	for (s = 0; s < nfirst; s++)
+		all[n++] = &first[s];
+	return fa_noise_like(all, n);
+}
+
 static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, void *call,
                                   const fa_pixel *px, fa_refined *out)
 {
 	const flipaa_config *cfg = &fr->cfg;
 	float first[5] = { 0, 0, 0, 0, 0 }, second[5] = { 0, 0, 0, 0, 0 };
 	fa_whole w;
+	fa_sample kept[16];
 	flipaa_status st;
-	int ch;
+	int ch, nkept = 0;
 	(void)call; /* stateless */
 	w.samples = 0;
 	w.have_range = px->have_range;
 	memcpy(w.lo, px->lo, sizeof w.lo);
 	memcpy(w.hi, px->hi, sizeof w.hi);
 	out->escalated = 0;
-	st = whole_level(fr, tr, px->i, px->j, cfg->refine, 1, first, &w);
+	st = whole_level(fr, tr, px->i, px->j, cfg->refine, 1, first, &w,
+	                 (cfg->flags & FLIPAA_FLAG_NOISE) ? kept : NULL, &nkept);
 	if (st != FLIPAA_OK)
 		return st;
 	/* escalate when the range of the samples so far (the gradient between
 	 * their per-channel lows and highs) exceeds the escalation threshold */
 	if (cfg->escalate != FLIPAA_REFINE_NONE && w.have_range &&
-	    (uint64_t)fa_gradient(w.lo, w.hi) > fr->escalate_above) {
-		st = whole_level(fr, tr, px->i, px->j, cfg->escalate, 2, second, &w);
+	    (uint64_t)fa_gradient(w.lo, w.hi) > fr->escalate_above &&
+	    !(nkept > 0 && noise_like_pixel(px, kept, nkept))) {
+		st = whole_level(fr, tr, px->i, px->j, cfg->escalate, 2, second, &w, NULL, NULL);
 		if (st != FLIPAA_OK)
 			return st;
 		out->escalated = 1;
@@ -163,6 +225,9 @@ static unsigned quadrants_to_escalate(const flipaa_frame *fr, const fa_qlayout *
 		all[s] = prim[s];
 	for (s = 0; s < nfirst; s++)
 		all[k + s] = &first[s];
+	/* FLIPAA_FLAG_NOISE: samples that do not fit one edge escalate nowhere */
+	if ((fr->cfg.flags & FLIPAA_FLAG_NOISE) && fa_noise_like(all, k + nfirst))
+		return 0;
 	for (p = 0; p < lay->npairs; p++) {
 		const fa_sample *a = all[lay->pair[p].a], *b = all[lay->pair[p].b];
 		if (a->bad || b->bad || (esc | lay->pair[p].mask) == esc)
@@ -184,7 +249,7 @@ static unsigned quadrants_to_escalate(const flipaa_frame *fr, const fa_qlayout *
 static flipaa_status quadrant_level(const flipaa_frame *fr, const fa_tracer *tr, int i, int j,
                                     flipaa_refine pattern, int level, const uint8_t *quad,
                                     unsigned quadrants, fa_sample *keep, fa_quad_sums *qs,
-                                    int *npoints)
+                                    int *npoints, fa_edge_set *es)
 {
 	double u[16], v[16], stratum;
 	int pick[16], npick = 0, n, s, l, ch, base;
@@ -211,6 +276,8 @@ static flipaa_status quadrant_level(const flipaa_frame *fr, const fa_tracer *tr,
 			s = pick[base + l];
 			smp = keep ? &keep[s] : &tmp;
 			fa_fill_sample(fr, smp, &p, l);
+			if (es)
+				edge_add(es, i, j, &p, l, smp);
 			if (smp->bad) {
 				tr->stats->nonfinite_samples++;
 				continue;
@@ -257,14 +324,19 @@ static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *t
 	const flipaa_config *cfg = &fr->cfg;
 	const fa_qlayout *lay = &fr->quad[(px->i & 1) | ((px->j & 1) << 1)];
 	fa_sample first[16];
+	fa_edge_set edge, *es = NULL;
 	fa_quad_sums qs;
 	flipaa_status st;
 	int nfirst, nsecond;
 	(void)call; /* stateless */
 	memset(&qs, 0, sizeof qs);
 	out->escalated = 0;
+	if (cfg->flags & FLIPAA_FLAG_EDGE) {
+		es = &edge;
+		edge_primaries(fr, px, es);
+	}
 	st = quadrant_level(fr, tr, px->i, px->j, cfg->refine, 1, lay->quad1, FA_QUADRANTS_ALL,
-	                    first, &qs, &nfirst);
+	                    first, &qs, &nfirst, es);
 	if (st != FLIPAA_OK)
 		return st;
 	if (cfg->escalate != FLIPAA_REFINE_NONE) {
@@ -272,12 +344,14 @@ static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *t
 		if (esc) {
 			out->escalated = 1;
 			st = quadrant_level(fr, tr, px->i, px->j, cfg->escalate, 2, lay->quad2, esc,
-			                    NULL, &qs, &nsecond);
+			                    NULL, &qs, &nsecond, es);
 			if (st != FLIPAA_OK)
 				return st;
 		}
 	}
 	combine_quadrants(&qs, out);
+	if (es)
+		edge_result(es, out);
 	return FLIPAA_OK;
 }
 

@@ -328,12 +328,20 @@ static flipaa_status refine_tree(const flipaa_frame *fr, const fa_tracer *tr, vo
 			}
 			cur[q].split = (uint8_t)(level < depth && !bad && (uint64_t)d > fr->escalate_above);
 		}
-		/* an edge crosses at most three of four siblings: four that all
-		 * differ look like noise or texture, which more rays only average */
+		/* FLIPAA_FLAG_NOISE: four siblings (the quadrants of the pixel or
+		 * of a divided cell, consecutive in cur) whose nine corners do not
+		 * fit one edge look like noise, which more rays only average */
 		if (cfg->flags & FLIPAA_FLAG_NOISE) {
-			for (q = 0; q + 3 < ncur; q += 4)
-				if (cur[q].split && cur[q + 1].split && cur[q + 2].split && cur[q + 3].split)
+			for (q = 0; q + 3 < ncur; q += 4) {
+				const fa_sample *nine[9];
+				int a;
+				if (!(cur[q].split | cur[q + 1].split | cur[q + 2].split | cur[q + 3].split))
+					continue;
+				for (a = 0; a < 9; a++)
+					nine[a] = point_at(c, &px, cur[q].x + (a % 3) * size, cur[q].y + (a / 3) * size);
+				if (fa_noise_like(nine, 9))
 					cur[q].split = cur[q + 1].split = cur[q + 2].split = cur[q + 3].split = 0;
+			}
 		}
 		/* leaves: the mean of the corners, by area */
 		nnext = 0;

@@ -458,8 +458,8 @@ static void tree(void)
 
 	/* the checker: every pixel refines and all four quadrants of each
 	 * differ; they divide (the 17 x 9 points of the 1/4 px lattice minus
-	 * the 9 x 5 of the half-pixel one), unless FLIPAA_FLAG_NOISE takes
-	 * four differing siblings for texture */
+	 * the 9 x 5 of the half-pixel one), with FLIPAA_FLAG_NOISE too: two
+	 * levels are structure, not noise (test_noise holds the noise) */
 	shape = 1;
 	cfg.escalate_scale = 1.0;
 	memset(&st, 0, sizeof st);
@@ -468,7 +468,7 @@ static void tree(void)
 	cfg.flags = FLIPAA_FLAG_NOISE;
 	memset(&st, 0, sizeof st);
 	CHECK_STATUS(tu_render(&cfg, 4, 2, NULL, 4, 2, tree_scene, &shape, img, NULL, &st, NULL), FLIPAA_OK);
-	CHECK(st.pixels_refined == 8 && st.pixels_escalated == 0 && st.escalate_rays == 0);
+	CHECK(st.pixels_refined == 8 && st.pixels_escalated == 8 && st.escalate_rays == 17 * 9 - 9 * 5);
 	for (i = 0; i < 8; i++)
 		CHECK(img[i * 5] == 0.5f);
 }
@@ -866,14 +866,15 @@ static void counting(void)
  * README, the man page and POV-Ray's options use. */
 static void names(void)
 {
-	static const char *const presets[] = { "paper-tri", "paper-quad", "fast", "high", "tree" };
+	static const char *const presets[] = { "paper-tri", "paper-quad", "fast", "high", "tree",
+	                                       "fast-noise", "tree-noise", "fast-edge" };
 	static const char *const modes[] = { "frame", "previous", "fixed" };
 	static const char *const isas[] = { "auto", "scalar", "sse2", "sse41" };
 	flipaa_preset p;
 	flipaa_threshold_mode m;
 	flipaa_isa a;
 	int v;
-	CHECK(FLIPAA_PRESET_COUNT == 5 && FLIPAA_THRESHOLD_MODE_COUNT == 3 && FLIPAA_ISA_COUNT == 4);
+	CHECK(FLIPAA_PRESET_COUNT == 8 && FLIPAA_THRESHOLD_MODE_COUNT == 3 && FLIPAA_ISA_COUNT == 4);
 	for (v = 0; v < FLIPAA_PRESET_COUNT; v++) {
 		CHECK(flipaa_preset_name((flipaa_preset)v) && strcmp(flipaa_preset_name((flipaa_preset)v), presets[v]) == 0);
 		CHECK_STATUS(flipaa_preset_from_name(presets[v], &p), FLIPAA_OK);

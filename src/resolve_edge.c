@@ -1,0 +1,154 @@
+/*
+ * resolve_edge.c - edge-directed reconstruction of a refined pixel
+ * (FLIPAA_FLAG_EDGE).
+ *
+ * Copyright (C) 2026 the flipaa authors.
+ * SPDX-License-Identifier: AGPL-3.0-or-later
+ *
+ * After Iourcha, Yang and Pomianowski, "A directionally adaptive edge
+ * anti-aliasing filter" (HPG 2009): where a pixel's samples fit one
+ * straight edge, estimate the edge and resolve the pixel from its coverage
+ * rather than from the share of samples on each side, which a box filter of
+ * n samples quantises to about 1/n.  The paper takes the edge's direction
+ * from the gradients of a 3x3 pixel neighbourhood and integrates along it;
+ * here the pixel's own samples (its primary samples on its border, its
+ * refinement samples inside) give both, so the result depends on the pixel
+ * alone and the image stays independent of tiling:
+ *
+ *   1. two levels: project every sample's encoded colour onto the
+ *      difference of the two most different samples (as noise.c does);
+ *      a sample in the middle half means noise, a ramp or a third colour,
+ *      and the box filter stays;
+ *   2. the edge's normal: the least-squares linear fit of the side labels
+ *      (+1 / -1) over the sample positions (Fisher's discriminant);
+ *   3. the edge's place: halfway between the two sides' closest samples
+ *      along that normal, provided the sides are separated along it (else
+ *      the samples do not fit one straight edge: box filter);
+ *   4. the pixel = coverage x side A's mean colour + (1 - coverage) x side
+ *      B's, the coverage being the area of the pixel square on A's side of
+ *      the line.
+ */
+#include "flipaa_impl.h"
+
+/* Fewest samples the edge model is fitted to: the 7 of a pixel that did not
+ * escalate (3 primary, 4 RGSS) fit one edge by chance on moire, where the
+ * model then lost 0.44 dB (playback, checker_horizon); escalated pixels
+ * have 11 or more. */
+#define FA_EDGE_MIN_SAMPLES 8
+
+/* Area of the part of the unit square where nu * u + nv * v > c. */
+static double halfplane_area(double nu, double nv, double c)
+{
+	static const double cu[4] = { 0, 1, 1, 0 }, cv[4] = { 0, 0, 1, 1 };
+	double pu[8], pv[8], area = 0.0;
+	int n = 0, k;
+	for (k = 0; k < 4; k++) {
+		int l = (k + 1) & 3;
+		double dk = nu * cu[k] + nv * cv[k] - c, dl = nu * cu[l] + nv * cv[l] - c;
+		if (dk > 0) {
+			pu[n] = cu[k];
+			pv[n] = cv[k];
+			n++;
+		}
+		if ((dk > 0) != (dl > 0)) {
+			double t = dk / (dk - dl);
+			pu[n] = cu[k] + t * (cu[l] - cu[k]);
+			pv[n] = cv[k] + t * (cv[l] - cv[k]);
+			n++;
+		}
+	}
+	for (k = 0; k < n; k++) {
+		int l = (k + 1) % n;
+		area += pu[k] * pv[l] - pu[l] * pv[k];
+	}
+	return area > 0 ? 0.5 * area : -0.5 * area;
+}
+
+int fa_edge_resolve(const fa_edge_set *es, float out[5])
+{
+	const int n = es->n;
+	int64_t v[4], d = 0;
+	uint32_t best = 0;
+	int a = -1, b = -1, p, q, ch, na = 0;
+	double side[FA_EDGE_MAX], suu = 0, suv = 0, svv = 0, su = 0, sv = 0, sy = 0, suy = 0, svy = 0;
+	double m[3][3], r[3], det, nu, nv, lo_a = 0, hi_b = 0, cov;
+	double ca[5] = { 0, 0, 0, 0, 0 }, cb[5] = { 0, 0, 0, 0, 0 };
+	int have_a = 0, have_b = 0;
+	if (n < FA_EDGE_MIN_SAMPLES)
+		return 0;
+	for (p = 0; p < n; p++) {
+		if (es->s[p].bad)
+			return 0;
+		for (q = p + 1; q < n; q++) {
+			uint32_t g = fa_gradient(es->s[p].e, es->s[q].e);
+			if (g > best) {
+				best = g;
+				a = p;
+				b = q;
+			}
+		}
+	}
+	if (a < 0)
+		return 0;
+	/* 1. two levels */
+	for (ch = 0; ch < 4; ch++) {
+		v[ch] = (int64_t)es->s[a].e[ch] - (int64_t)es->s[b].e[ch];
+		d += v[ch] * v[ch];
+	}
+	for (p = 0; p < n; p++) {
+		int64_t t = 0;
+		for (ch = 0; ch < 4; ch++)
+			t += ((int64_t)es->s[p].e[ch] - (int64_t)es->s[b].e[ch]) * v[ch];
+		if (4 * t > d && 4 * t < 3 * d)
+			return 0;
+		side[p] = 2 * t > d ? 1.0 : -1.0;
+		na += side[p] > 0;
+	}
+	/* 2. the normal: least squares of side ~ nu * u + nv * v + w */
+	for (p = 0; p < n; p++) {
+		double u = es->u[p] - 0.5, w = es->v[p] - 0.5, y = side[p];
+		suu += u * u; suv += u * w; svv += w * w; su += u; sv += w;
+		sy += y; suy += u * y; svy += w * y;
+	}
+	m[0][0] = suu; m[0][1] = suv; m[0][2] = su;
+	m[1][0] = suv; m[1][1] = svv; m[1][2] = sv;
+	m[2][0] = su;  m[2][1] = sv;  m[2][2] = (double)n;
+	r[0] = suy; r[1] = svy; r[2] = sy;
+	det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+	      m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+	      m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+	if (!(det > 1e-12 || det < -1e-12))
+		return 0;
+	nu = (r[0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+	      m[0][1] * (r[1] * m[2][2] - m[1][2] * r[2]) +
+	      m[0][2] * (r[1] * m[2][1] - m[1][1] * r[2])) / det;
+	nv = (m[0][0] * (r[1] * m[2][2] - m[1][2] * r[2]) -
+	      r[0] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+	      m[0][2] * (m[1][0] * r[2] - r[1] * m[2][0])) / det;
+	if (!(nu * nu + nv * nv > 1e-12))
+		return 0;
+	/* 3. the sides must be separated along the normal */
+	for (p = 0; p < n; p++) {
+		double t = nu * es->u[p] + nv * es->v[p];
+		if (side[p] > 0) {
+			if (!have_a || t < lo_a)
+				lo_a = t;
+			have_a = 1;
+			for (ch = 0; ch < 5; ch++)
+				ca[ch] += es->s[p].c[ch];
+		} else {
+			if (!have_b || t > hi_b)
+				hi_b = t;
+			have_b = 1;
+			for (ch = 0; ch < 5; ch++)
+				cb[ch] += es->s[p].c[ch];
+		}
+	}
+	if (!have_a || !have_b || !(lo_a > hi_b))
+		return 0;
+	/* 4. coverage of side A */
+	cov = halfplane_area(nu, nv, 0.5 * (lo_a + hi_b));
+	for (ch = 0; ch < 5; ch++)
+		out[ch] = (float)(cov * ca[ch] / na + (1.0 - cov) * cb[ch] / (n - na));
+	return 1;
+}
