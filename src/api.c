@@ -40,7 +40,7 @@ const char *flipaa_status_string(flipaa_status status)
 /* ------------------------------------------------------------------------- */
 static const char *const preset_names[FLIPAA_PRESET_COUNT] = {
 	"paper-tri", "paper-quad", "fast", "high", "tree", "fast-noise", "tree-noise",
-	"fast-edge"
+	"fast-edge", "high-edge"
 };
 static const char *const threshold_mode_names[FLIPAA_THRESHOLD_MODE_COUNT] = {
 	"frame", "previous", "fixed"
@@ -152,6 +152,7 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 	case FLIPAA_PRESET_FAST_NOISE:
 	case FLIPAA_PRESET_TREE_NOISE:
 	case FLIPAA_PRESET_FAST_EDGE:
+	case FLIPAA_PRESET_HIGH_EDGE:
 		/* Tuned on dense-field playback of nine Debian example scenes and
 		 * confirmed in POV-Ray on the corpus (README, "How the presets were
 		 * chosen"): decisions per aligned 2x2 block catch what one pixel's
@@ -194,7 +195,7 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 		}
 		if (preset == FLIPAA_PRESET_FAST_NOISE || preset == FLIPAA_PRESET_TREE_NOISE)
 			cfg->flags |= FLIPAA_FLAG_NOISE;
-		if (preset == FLIPAA_PRESET_FAST_EDGE)
+		if (preset == FLIPAA_PRESET_FAST_EDGE || preset == FLIPAA_PRESET_HIGH_EDGE)
 			cfg->flags |= FLIPAA_FLAG_EDGE;
 		break;
 	}

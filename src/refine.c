@@ -108,7 +108,7 @@ typedef struct fa_whole {
  * sum[] and the finite samples to the count and range of w. */
 static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, int i, int j,
                                  flipaa_refine pattern, int level, float sum[5], fa_whole *w,
-                                 fa_sample *keep, int *nkeep)
+                                 fa_sample *keep, int *nkeep, fa_edge_set *es)
 {
 	double u[16], v[16], stratum;
 	int n = fa_refine_points(pattern, i, j, u, v, &stratum), base, l, ch;
@@ -124,6 +124,8 @@ static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, in
 			fa_fill_sample(fr, &smp[l], &p, l);
 			if (keep)
 				keep[(*nkeep)++] = smp[l];
+			if (es)
+				edge_add(es, i, j, &p, l, &smp[l]);
 			for (ch = 0; ch < 5; ch++)
 				lane[l][ch] = smp[l].bad ? 0.0f : smp[l].c[ch];
 			if (smp[l].bad) {
@@ -164,6 +166,7 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 	float first[5] = { 0, 0, 0, 0, 0 }, second[5] = { 0, 0, 0, 0, 0 };
 	fa_whole w;
 	fa_sample kept[16];
+	fa_edge_set edge, *es = NULL;
 	flipaa_status st;
 	int ch, nkept = 0;
 	(void)call; /* stateless */
@@ -172,8 +175,12 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 	memcpy(w.lo, px->lo, sizeof w.lo);
 	memcpy(w.hi, px->hi, sizeof w.hi);
 	out->escalated = 0;
+	if (cfg->flags & FLIPAA_FLAG_EDGE) {
+		es = &edge;
+		edge_primaries(fr, px, es);
+	}
 	st = whole_level(fr, tr, px->i, px->j, cfg->refine, 1, first, &w,
-	                 (cfg->flags & FLIPAA_FLAG_NOISE) ? kept : NULL, &nkept);
+	                 (cfg->flags & FLIPAA_FLAG_NOISE) ? kept : NULL, &nkept, es);
 	if (st != FLIPAA_OK)
 		return st;
 	/* escalate when the range of the samples so far (the gradient between
@@ -181,7 +188,7 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 	if (cfg->escalate != FLIPAA_REFINE_NONE && w.have_range &&
 	    (uint64_t)fa_gradient(w.lo, w.hi) > fr->escalate_above &&
 	    !(nkept > 0 && noise_like_pixel(px, kept, nkept))) {
-		st = whole_level(fr, tr, px->i, px->j, cfg->escalate, 2, second, &w, NULL, NULL);
+		st = whole_level(fr, tr, px->i, px->j, cfg->escalate, 2, second, &w, NULL, NULL, es);
 		if (st != FLIPAA_OK)
 			return st;
 		out->escalated = 1;
@@ -190,6 +197,8 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 		out->sum[ch] = first[ch] + second[ch];
 	out->weight = (float)w.samples;
 	out->samples = w.samples;
+	if (es)
+		edge_result(es, out);
 	return FLIPAA_OK;
 }
 

@@ -383,22 +383,16 @@ static void quadrants(void)
 /* shape 0: black left of an edge at x = 1.3, white right of it;
  * shape 1: a checker of half-pixel squares centred on the half-pixel
  * lattice, so that every quadrant's four corners alternate */
+static float tree_grey(const void *user, double x, double y)
+{
+	if (*(const int *)user == 0)
+		return x > 1.3 ? 1.0f : 0.0f;
+	return (float)(((long)floor(2.0 * (x + 0.5) + 0.25) + (long)floor(2.0 * (y + 0.5) + 0.25)) & 1);
+}
+
 static int tree_scene(const flipaa_trace_args *a)
 {
-	const int *shape = (const int *)a->user;
-	int l;
-	for (l = 0; l < 4; l++) {
-		float v;
-		if (!a->valid[l])
-			continue;
-		if (*shape == 0)
-			v = a->x[l] > 1.3 ? 1.0f : 0.0f;
-		else
-			v = (float)(((long)floor(2.0 * (a->x[l] + 0.5) + 0.25) + (long)floor(2.0 * (a->y[l] + 0.5) + 0.25)) & 1);
-		a->r[l] = a->g[l] = a->b[l] = v;
-		a->f[l] = a->t[l] = 0.0f;
-	}
-	return 0;
+	return tu_trace_grey(a, tree_grey);
 }
 
 static void tree(void)
@@ -867,14 +861,14 @@ static void counting(void)
 static void names(void)
 {
 	static const char *const presets[] = { "paper-tri", "paper-quad", "fast", "high", "tree",
-	                                       "fast-noise", "tree-noise", "fast-edge" };
+	                                       "fast-noise", "tree-noise", "fast-edge", "high-edge" };
 	static const char *const modes[] = { "frame", "previous", "fixed" };
 	static const char *const isas[] = { "auto", "scalar", "sse2", "sse41" };
 	flipaa_preset p;
 	flipaa_threshold_mode m;
 	flipaa_isa a;
 	int v;
-	CHECK(FLIPAA_PRESET_COUNT == 8 && FLIPAA_THRESHOLD_MODE_COUNT == 3 && FLIPAA_ISA_COUNT == 4);
+	CHECK(FLIPAA_PRESET_COUNT == 9 && FLIPAA_THRESHOLD_MODE_COUNT == 3 && FLIPAA_ISA_COUNT == 4);
 	for (v = 0; v < FLIPAA_PRESET_COUNT; v++) {
 		CHECK(flipaa_preset_name((flipaa_preset)v) && strcmp(flipaa_preset_name((flipaa_preset)v), presets[v]) == 0);
 		CHECK_STATUS(flipaa_preset_from_name(presets[v], &p), FLIPAA_OK);

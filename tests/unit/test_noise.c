@@ -19,22 +19,16 @@
 /* shape 0: grey noise around 0.5, a hash of the exact position (every
  * sample its own value, as a jittered area light gives); shape 1: the
  * straight edge. */
+static float grey(const void *user, double x, double y)
+{
+	if (*(const int *)user == 0)
+		return 0.5f + 0.3f * ((float)(tu_hash(x, y) & 0xffff) / 65535.0f - 0.5f);
+	return y < EDGE_A * x + EDGE_B ? 1.0f : 0.0f;
+}
+
 static int scene(const flipaa_trace_args *a)
 {
-	const int *shape = (const int *)a->user;
-	int l;
-	for (l = 0; l < 4; l++) {
-		float v;
-		if (!a->valid[l])
-			continue;
-		if (*shape == 0)
-			v = 0.5f + 0.3f * ((float)(tu_hash(a->x[l], a->y[l]) & 0xffff) / 65535.0f - 0.5f);
-		else
-			v = a->y[l] < EDGE_A * a->x[l] + EDGE_B ? 1.0f : 0.0f;
-		a->r[l] = a->g[l] = a->b[l] = v;
-		a->f[l] = a->t[l] = 0.0f;
-	}
-	return 0;
+	return tu_trace_grey(a, grey);
 }
 
 /* fast with a fixed threshold of 0.1 on linear colour: the noise's pair

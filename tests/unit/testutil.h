@@ -107,6 +107,22 @@ static inline int tu_trace(const flipaa_trace_args *a)
 
 /* Render a whole frame in tiles of tw x th (frame or one-pass mode) into
  * img (5 floats per pixel, full image size) and counts (full image). */
+/* Answer every active lane of a packet with the grey grey(user, x, y)
+ * (filter and transmit 0): the body of the tests' single-channel scenes. */
+static inline int tu_trace_grey(const flipaa_trace_args *a, float (*grey)(const void *user, double x, double y))
+{
+	int l;
+	for (l = 0; l < 4; l++) {
+		float v;
+		if (!a->valid[l])
+			continue;
+		v = grey(a->user, a->x[l], a->y[l]);
+		a->r[l] = a->g[l] = a->b[l] = v;
+		a->f[l] = a->t[l] = 0.0f;
+	}
+	return 0;
+}
+
 static inline flipaa_status tu_render(const flipaa_config *cfg, int w, int h, const flipaa_rect *win,
                                int tw, int th, flipaa_trace_fn fn, void *user,
                                float *img, uint8_t *counts, flipaa_stats *stats, double *threshold)
