@@ -107,7 +107,7 @@ static double coverage(int i, int j)
 	return n / 4096.0;
 }
 
-static void edge_reconstruction(void)
+static void edge_reconstruction(flipaa_preset preset)
 {
 	static float box[W * H * 5], edge[W * H * 5];
 	static uint8_t cbox[W * H], cedge[W * H];
@@ -115,9 +115,9 @@ static void edge_reconstruction(void)
 	flipaa_stats s_box, s_edge;
 	double err_box = 0, err_edge = 0;
 	int i, j, changed = 0;
-	config(&cfg, FLIPAA_PRESET_FAST, 0);
+	config(&cfg, preset, 0);
 	render(&cfg, 1, box, cbox, &s_box);
-	config(&cfg, FLIPAA_PRESET_FAST, FLIPAA_FLAG_EDGE);
+	config(&cfg, preset, FLIPAA_FLAG_EDGE);
 	render(&cfg, 1, edge, cedge, &s_edge);
 	/* a reconstruction: the same rays and sample counts */
 	CHECK(memcmp(&s_box, &s_edge, sizeof s_box) == 0 && memcmp(cbox, cedge, sizeof cbox) == 0);
@@ -125,26 +125,26 @@ static void edge_reconstruction(void)
 		for (i = 0; i < W; i++) {
 			size_t k = ((size_t)j * W + i) * 5;
 			double c = coverage(i, j);
+			CHECK(edge[k] >= 0.0f && edge[k] <= 1.0f && edge[k] == edge[k + 1]);
 			if (box[k] == edge[k])
 				continue;
 			err_box += fabs(box[k] - c);
 			err_edge += fabs(edge[k] - c);
 			changed++;
-			CHECK(edge[k] >= 0.0f && edge[k] <= 1.0f && edge[k] == edge[k + 1]);
 		}
 	/* the escalated pixels along the edge are resolved from it, and come
 	 * out closer to their coverage than the box filter gets them (summed
-	 * error 0.67 x the box's when this test was written) */
+	 * error 0.67 x the box's with fast when this test was written) */
 	CHECK(changed > 0);
 	if (!(err_edge < 0.8 * err_box)) {
-		fprintf(stderr, "edge: summed error %.4f with FLIPAA_FLAG_EDGE, %.4f with the box, %d pixels changed\n",
-		        err_edge, err_box, changed);
+		fprintf(stderr, "preset %d, edge: summed error %.4f with FLIPAA_FLAG_EDGE, %.4f with the box, "
+		        "%d pixels changed\n", (int)preset, err_edge, err_box, changed);
 		tu_failures++;
 	}
 	/* noise does not fit one edge: the box filter stays, bit for bit */
-	config(&cfg, FLIPAA_PRESET_FAST, 0);
+	config(&cfg, preset, 0);
 	render(&cfg, 0, box, cbox, &s_box);
-	config(&cfg, FLIPAA_PRESET_FAST, FLIPAA_FLAG_EDGE);
+	config(&cfg, preset, FLIPAA_FLAG_EDGE);
 	render(&cfg, 0, edge, cedge, &s_edge);
 	CHECK(memcmp(box, edge, sizeof box) == 0);
 }
@@ -152,6 +152,7 @@ static void edge_reconstruction(void)
 int main(void)
 {
 	noise_rule();
-	edge_reconstruction();
+	edge_reconstruction(FLIPAA_PRESET_FAST);
+	edge_reconstruction(FLIPAA_PRESET_HIGH);
 	TU_DONE();
 }
