@@ -18,7 +18,10 @@
  *   1. two levels: project every sample's encoded colour onto the
  *      difference of the two most different samples (as noise.c does);
  *      a sample in the middle half means noise, a ramp or a third colour,
- *      and the box filter stays;
+ *      and the box filter stays; so does a colour outside [0, 1], which
+ *      the encoding clamps (HDR white on bwstripe: -2.4 dB in POV-Ray), and
+ *      a side seen only by samples on the pixel's border (an edge on the
+ *      border itself: slow_ramp's horizon);
  *   2. the edge's normal: the least-squares linear fit of the side labels
  *      (+1 / -1) over the sample positions (Fisher's discriminant);
  *   3. the edge's place: halfway between the two sides' closest samples
@@ -35,6 +38,11 @@
  * model then lost 0.44 dB (playback, checker_horizon); escalated pixels
  * have 11 or more. */
 #define FA_EDGE_MIN_SAMPLES 8
+
+static int in_unit(const float c[5])
+{
+	return c[0] >= 0.0f && c[0] <= 1.0f && c[1] >= 0.0f && c[1] <= 1.0f && c[2] >= 0.0f && c[2] <= 1.0f;
+}
 
 /* Area of the part of the unit square where nu * u + nv * v > c. */
 static double halfplane_area(double nu, double nv, double c)
@@ -73,11 +81,14 @@ int fa_edge_resolve(const fa_edge_set *es, float out[5])
 	double side[FA_EDGE_MAX], suu = 0, suv = 0, svv = 0, su = 0, sv = 0, sy = 0, suy = 0, svy = 0;
 	double m[3][3], r[3], det, nu, nv, lo_a = 0, hi_b = 0, cov;
 	double ca[5] = { 0, 0, 0, 0, 0 }, cb[5] = { 0, 0, 0, 0, 0 };
-	int have_a = 0, have_b = 0;
+	int have_a = 0, have_b = 0, inner[2] = { 0, 0 };
 	if (n < FA_EDGE_MIN_SAMPLES)
 		return 0;
 	for (p = 0; p < n; p++) {
-		if (es->s[p].bad)
+		/* the levels are seen in the encoding, which clamps to [0, 1]:
+		 * beyond it (HDR, negative colours) a side's colours may differ
+		 * however much, and its mean is no colour of the side */
+		if (es->s[p].bad || !in_unit(es->s[p].c))
 			return 0;
 		for (q = p + 1; q < n; q++) {
 			uint32_t g = fa_gradient(es->s[p].e, es->s[q].e);
@@ -103,7 +114,13 @@ int fa_edge_resolve(const fa_edge_set *es, float out[5])
 			return 0;
 		side[p] = 2 * t > d ? 1.0 : -1.0;
 		na += side[p] > 0;
+		if (es->u[p] > 0.0 && es->u[p] < 1.0 && es->v[p] > 0.0 && es->v[p] < 1.0)
+			inner[side[p] > 0] = 1;
 	}
+	/* a side seen only on the pixel's border may be a neighbour's colour
+	 * with the edge on the border itself, where no line can be placed */
+	if (!inner[0] || !inner[1])
+		return 0;
 	/* 2. the normal: least squares of side ~ nu * u + nv * v + w */
 	for (p = 0; p < n; p++) {
 		double u = es->u[p] - 0.5, w = es->v[p] - 0.5, y = side[p];

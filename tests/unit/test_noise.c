@@ -18,11 +18,16 @@
 
 /* shape 0: grey noise around 0.5, a hash of the exact position (every
  * sample its own value, as a jittered area light gives); shape 1: the
- * straight edge. */
+ * straight edge; 2: the edge with HDR white; 3: an edge on pixel borders. */
 static float grey(const void *user, double x, double y)
 {
-	if (*(const int *)user == 0)
+	int shape = *(const int *)user;
+	if (shape == 0)
 		return 0.5f + 0.3f * ((float)(tu_hash(x, y) & 0xffff) / 65535.0f - 0.5f);
+	if (shape == 2)  /* the edge in HDR: white varies from 2 to 6 */
+		return y < EDGE_A * x + EDGE_B ? 2.0f + 4.0f * (float)(tu_hash(x, y) & 0xff) / 255.0f : 0.0f;
+	if (shape == 3)  /* a horizontal edge on the pixel border y = 9.5 */
+		return y < 9.5 ? 1.0f : 0.2f;
 	return y < EDGE_A * x + EDGE_B ? 1.0f : 0.0f;
 }
 
@@ -141,12 +146,23 @@ static void edge_reconstruction(flipaa_preset preset)
 		        "%d pixels changed\n", (int)preset, err_edge, err_box, changed);
 		tu_failures++;
 	}
-	/* noise does not fit one edge: the box filter stays, bit for bit */
-	config(&cfg, preset, 0);
-	render(&cfg, 0, box, cbox, &s_box);
-	config(&cfg, preset, FLIPAA_FLAG_EDGE);
-	render(&cfg, 0, edge, cedge, &s_edge);
-	CHECK(memcmp(box, edge, sizeof box) == 0);
+	/* the box filter stays, bit for bit, where the samples do not fit one
+	 * edge (noise), where the encoding cannot see the sides' colours (HDR:
+	 * a side's mean would be no colour of it) and where the edge lies on
+	 * the pixel border (one side seen only by border samples) */
+	for (i = 0; i < 3; i++) {
+		static const int shapes[3] = { 0, 2, 3 };
+		config(&cfg, preset, 0);
+		render(&cfg, shapes[i], box, cbox, &s_box);
+		if (shapes[i] == 3)
+			CHECK(s_box.pixels_escalated > 0);
+		config(&cfg, preset, FLIPAA_FLAG_EDGE);
+		render(&cfg, shapes[i], edge, cedge, &s_edge);
+		if (memcmp(box, edge, sizeof box)) {
+			fprintf(stderr, "preset %d, shape %d: FLIPAA_FLAG_EDGE changed the image\n", (int)preset, shapes[i]);
+			tu_failures++;
+		}
+	}
 }
 
 int main(void)
