@@ -39,8 +39,7 @@ const char *flipaa_status_string(flipaa_status status)
 /* Names: the one list of each                                               */
 /* ------------------------------------------------------------------------- */
 static const char *const preset_names[FLIPAA_PRESET_COUNT] = {
-	"paper-tri", "paper-quad", "fast", "high", "tree", "fast-noise", "tree-noise",
-	"fast-edge", "high-edge"
+	"paper-tri", "paper-quad", "fast", "high", "tree", "fast-noise", "tree-noise"
 };
 static const char *const threshold_mode_names[FLIPAA_THRESHOLD_MODE_COUNT] = {
 	"frame", "previous", "fixed"
@@ -151,8 +150,6 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 	case FLIPAA_PRESET_TREE:
 	case FLIPAA_PRESET_FAST_NOISE:
 	case FLIPAA_PRESET_TREE_NOISE:
-	case FLIPAA_PRESET_FAST_EDGE:
-	case FLIPAA_PRESET_HIGH_EDGE:
 		/* Tuned on dense-field playback of nine Debian example scenes and
 		 * confirmed in POV-Ray on the corpus (README, "How the presets were
 		 * chosen"): decisions per aligned 2x2 block catch what one pixel's
@@ -177,8 +174,7 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 			cfg->refine = FLIPAA_REFINE_TREE;
 			cfg->escalate = FLIPAA_REFINE_NONE;
 			cfg->escalate_scale = 3.0;
-		} else if (preset == FLIPAA_PRESET_FAST || preset == FLIPAA_PRESET_FAST_NOISE ||
-		           preset == FLIPAA_PRESET_FAST_EDGE) {
+		} else if (preset == FLIPAA_PRESET_FAST || preset == FLIPAA_PRESET_FAST_NOISE) {
 			/* fast: only the quadrants that two nearby samples differing
 			 * by over 3 x the threshold run through.  Against whole-pixel
 			 * escalation at 4 x the seven samples' range: +1.1 dB median
@@ -193,10 +189,16 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 			cfg->escalate_scale = 2.0;
 			cfg->threshold_floor = 3.0 / 255.0;
 		}
+		/* fast and high: escalated pixels whose samples fit one straight
+		 * edge are resolved from its coverage; in POV-Ray at 320x240 +0.00
+		 * to +0.80 dB per scene at the same rays, median speed-up in rays
+		 * 1.25 -> 1.29 (fast) (HACKING, "Noise and edges") */
+		if (preset == FLIPAA_PRESET_FAST || preset == FLIPAA_PRESET_HIGH)
+			cfg->flags |= FLIPAA_FLAG_EDGE;
+		/* the noise test on fast (as measured: without the reconstruction)
+		 * and tree; lost against both presets' curves, so in neither */
 		if (preset == FLIPAA_PRESET_FAST_NOISE || preset == FLIPAA_PRESET_TREE_NOISE)
 			cfg->flags |= FLIPAA_FLAG_NOISE;
-		if (preset == FLIPAA_PRESET_FAST_EDGE || preset == FLIPAA_PRESET_HIGH_EDGE)
-			cfg->flags |= FLIPAA_FLAG_EDGE;
 		break;
 	}
 	return FLIPAA_OK;

@@ -209,9 +209,9 @@ typedef enum flipaa_threshold_mode {
 #define FLIPAA_THRESHOLD_MODE_COUNT 3
 
 /** Option bits of flipaa_config.flags (0x2 was a detection flag that
- *  measured no better; it is not reused).  FLIPAA_FLAG_NOISE and
- *  FLIPAA_FLAG_EDGE are on in no preset but their own (fast-noise,
- *  tree-noise, fast-edge, high-edge): measured, they did not move every scene's curve
+ *  measured no better; it is not reused).  FLIPAA_FLAG_EDGE is on in fast
+ *  and high; FLIPAA_FLAG_NOISE only in its own presets (fast-noise,
+ *  tree-noise): measured, it lost against the curve it started from
  *  (HACKING, "Noise and edges"). */
 #define FLIPAA_FLAG_BLOCK2X2  0x1u /* refine all of an aligned 2x2 pixel block
                                       when any of its pixels exceeds */
@@ -247,7 +247,7 @@ typedef enum flipaa_isa {
 #define FLIPAA_ISA_COUNT 4
 
 /** Named presets, names "paper-tri", "paper-quad", "fast", "high", "tree",
- *  "fast-noise", "tree-noise", "fast-edge", "high-edge" (flipaa_preset_name).  The PAPER_* ones follow the paper as written;
+ *  "fast-noise", "tree-noise" (flipaa_preset_name).  The PAPER_* ones follow the paper as written;
  *  the others are this project's tuned settings (see README). */
 typedef enum flipaa_preset {
 	FLIPAA_PRESET_PAPER_TRI  = 0, /* FLIPTRI + RGSS-4, frame mean x1 */
@@ -256,11 +256,9 @@ typedef enum flipaa_preset {
 	FLIPAA_PRESET_HIGH       = 3, /* tuned high quality */
 	FLIPAA_PRESET_TREE       = 4, /* fast's detection, hierarchical refinement */
 	FLIPAA_PRESET_FAST_NOISE = 5, /* fast + FLIPAA_FLAG_NOISE */
-	FLIPAA_PRESET_TREE_NOISE = 6, /* tree + FLIPAA_FLAG_NOISE */
-	FLIPAA_PRESET_FAST_EDGE  = 7, /* fast + FLIPAA_FLAG_EDGE */
-	FLIPAA_PRESET_HIGH_EDGE  = 8  /* high + FLIPAA_FLAG_EDGE */
+	FLIPAA_PRESET_TREE_NOISE = 6  /* tree + FLIPAA_FLAG_NOISE */
 } flipaa_preset;
-#define FLIPAA_PRESET_COUNT 9
+#define FLIPAA_PRESET_COUNT 7
 
 /** Optional allocator (zstd's customMem idea); NULL alloc = malloc/free.
  *  Tests use it to inject allocation failures. */

@@ -861,14 +861,14 @@ static void counting(void)
 static void names(void)
 {
 	static const char *const presets[] = { "paper-tri", "paper-quad", "fast", "high", "tree",
-	                                       "fast-noise", "tree-noise", "fast-edge", "high-edge" };
+	                                       "fast-noise", "tree-noise" };
 	static const char *const modes[] = { "frame", "previous", "fixed" };
 	static const char *const isas[] = { "auto", "scalar", "sse2", "sse41" };
 	flipaa_preset p;
 	flipaa_threshold_mode m;
 	flipaa_isa a;
 	int v;
-	CHECK(FLIPAA_PRESET_COUNT == 9 && FLIPAA_THRESHOLD_MODE_COUNT == 3 && FLIPAA_ISA_COUNT == 4);
+	CHECK(FLIPAA_PRESET_COUNT == 7 && FLIPAA_THRESHOLD_MODE_COUNT == 3 && FLIPAA_ISA_COUNT == 4);
 	for (v = 0; v < FLIPAA_PRESET_COUNT; v++) {
 		CHECK(flipaa_preset_name((flipaa_preset)v) && strcmp(flipaa_preset_name((flipaa_preset)v), presets[v]) == 0);
 		CHECK_STATUS(flipaa_preset_from_name(presets[v], &p), FLIPAA_OK);

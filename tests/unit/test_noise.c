@@ -112,6 +112,14 @@ static double coverage(int i, int j)
 	return n / 4096.0;
 }
 
+/* fast and high ship with the reconstruction on */
+static int cfg_has_edge(flipaa_preset preset)
+{
+	flipaa_config cfg;
+	flipaa_config_preset(&cfg, preset);
+	return (cfg.flags & FLIPAA_FLAG_EDGE) != 0;
+}
+
 static void edge_reconstruction(flipaa_preset preset)
 {
 	static float box[W * H * 5], edge[W * H * 5];
@@ -120,7 +128,9 @@ static void edge_reconstruction(flipaa_preset preset)
 	flipaa_stats s_box, s_edge;
 	double err_box = 0, err_edge = 0;
 	int i, j, changed = 0;
+	CHECK(cfg_has_edge(preset));
 	config(&cfg, preset, 0);
+	cfg.flags &= ~FLIPAA_FLAG_EDGE;
 	render(&cfg, 1, box, cbox, &s_box);
 	config(&cfg, preset, FLIPAA_FLAG_EDGE);
 	render(&cfg, 1, edge, cedge, &s_edge);
@@ -153,6 +163,7 @@ static void edge_reconstruction(flipaa_preset preset)
 	for (i = 0; i < 3; i++) {
 		static const int shapes[3] = { 0, 2, 3 };
 		config(&cfg, preset, 0);
+		cfg.flags &= ~FLIPAA_FLAG_EDGE;
 		render(&cfg, shapes[i], box, cbox, &s_box);
 		if (shapes[i] == 3)
 			CHECK(s_box.pixels_escalated > 0);
