@@ -149,7 +149,7 @@ static void edge_reconstruction(flipaa_preset preset)
 		}
 	/* the escalated pixels along the edge are resolved from it, and come
 	 * out closer to their coverage than the box filter gets them (summed
-	 * error 0.67 x the box's with fast when this test was written) */
+	 * error 0.64 x the box's with fast and with high when this test was written) */
 	CHECK(changed > 0);
 	if (!(err_edge < 0.8 * err_box)) {
 		fprintf(stderr, "preset %d, edge: summed error %.4f with FLIPAA_FLAG_EDGE, %.4f with the box, "
