@@ -31,7 +31,9 @@
  *      differing samples point at.
  *   5. Reconstruction.  A box filter: equal weights over every sample of
  *      the pixel (primary samples may weigh less), or with per-quadrant
- *      escalation equal weights per quadrant.
+ *      escalation equal weights per quadrant; with FLIPAA_FLAG_EDGE an
+ *      escalated pixel whose samples fit one straight edge is its coverage
+ *      of the edge's two sides instead.
  *
  * Rays are handed to the caller four at a time, as structure-of-arrays
  * packets with an `int valid[4]` mask (-1 active, 0 inactive), the
@@ -229,11 +231,12 @@ typedef enum flipaa_threshold_mode {
                                       refined pixel does not escalate, and
                                       FLIPAA_REFINE_TREE does not divide such
                                       cells */
-#define FLIPAA_FLAG_EDGE      0x10u /* FLIPAA_FLAG_QUADRANTS or whole-pixel
-                                      refinement: a refined pixel whose samples
-                                      fit one straight edge is resolved from
-                                      the edge's coverage of it instead of the
-                                      box filter (Iourcha et al. 2009) */
+#define FLIPAA_FLAG_EDGE      0x10u /* RGSS-4 / N-rooks refinement: an
+                                      escalated pixel whose samples fit one
+                                      straight edge is resolved from the
+                                      edge's coverage of it instead of the box
+                                      filter (Iourcha et al. 2009); on in fast
+                                      and high */
 #define FLIPAA_FLAGS_ALL      0x1du
 
 /** Instruction sets of the kernels; names "auto", "scalar", "sse2",
