@@ -141,21 +141,31 @@ static int split_matches(flipaa_preset preset, int rows, int n, int *own_differs
 	return ok;
 }
 
+/* Read a file (up to size - 1 bytes) into buf as a string and find `what`
+ * in it; a file without it is a failure of the test, reported for `who`. */
+static char *read_and_find(const char *src, char *buf, size_t size, const char *what, const char *who)
+{
+	FILE *fp = fopen(src, "rb");
+	size_t n = fread(buf, 1, size - 1, fp);
+	char *p;
+	fclose(fp);
+	buf[n] = 0;
+	p = strstr(buf, what);
+	if (!p) {
+		fprintf(stderr, "%s: '%s' not in %s\n", who, what, src);
+		tu_failures++;
+	}
+	return p;
+}
+
 /* Replace the first occurrence of `from` in a file by `to`. */
 static void edit_file(const char *src, const char *dst, const char *from, const char *to)
 {
 	char buf[8192], out[8192];
-	FILE *fp = fopen(src, "rb");
-	size_t n = fread(buf, 1, sizeof buf - 1, fp);
-	char *p;
-	fclose(fp);
-	buf[n] = 0;
-	p = strstr(buf, from);
-	if (!p) {
-		fprintf(stderr, "edit_file: '%s' not in %s\n", from, src);
-		tu_failures++;
+	char *p = read_and_find(src, buf, sizeof buf, from, "edit_file");
+	FILE *fp;
+	if (!p)
 		return;
-	}
 	snprintf(out, sizeof out, "%.*s%s%s", (int)(p - buf), buf, to, p + strlen(from));
 	fp = fopen(dst, "wb");
 	fwrite(out, 1, strlen(out), fp);
@@ -166,17 +176,10 @@ static void edit_file(const char *src, const char *dst, const char *from, const 
 static void truncate_file(const char *src, const char *dst, const char *at)
 {
 	char buf[8192];
-	FILE *fp = fopen(src, "rb");
-	size_t n = fread(buf, 1, sizeof buf - 1, fp);
-	char *p;
-	fclose(fp);
-	buf[n] = 0;
-	p = strstr(buf, at);
-	if (!p) {
-		fprintf(stderr, "truncate_file: '%s' not in %s\n", at, src);
-		tu_failures++;
+	char *p = read_and_find(src, buf, sizeof buf, at, "truncate_file");
+	FILE *fp;
+	if (!p)
 		return;
-	}
 	fp = fopen(dst, "wb");
 	fwrite(buf, 1, (size_t)(p - buf), fp);
 	fclose(fp);
