@@ -100,6 +100,33 @@ image_size() {
 	iinfo "$1" 2>/dev/null | sed -n 's/.*[^0-9]\([0-9][0-9]*\) *x *\([0-9][0-9]*\),.*/\1 \2/p' | head -n 1
 }
 
+# check_farm_animation FARM ENGINE FRAMES ARGS...: an animation (the edges
+# scene turning with the clock, 64x48, frames 1..FRAMES, at most 9) through
+# FARM --engine ENGINE, frames as independent jobs, equals the frames one
+# machine renders (and its first and last frame differ, so the clock moved)
+check_farm_animation() {
+	_farm=$1 _engine=$2 _frames=$3
+	shift 3
+	sed 's/rotate y \* 33/rotate y * (33 + 40 * clock)/' "$TEST_SCENES/edges.pov" >anim.pov
+	render "$POVRAY_PATCHED" anim-one.log +Ianim.pov +W64 +H48 "$@" +KFI1 +KFF"$_frames" +Oanim-one.png ||
+		{ fail "one-machine animation failed"; tail -n 5 anim-one.log; return; }
+	"$_farm" --strips 1 --engine "$_engine" --jobs 2 -- +Ianim.pov +W64 +H48 "$@" +KFI1 +KFF"$_frames" \
+		+Oanim-farm.png >anim-farm.log 2>&1
+	_rc=$?
+	_same=yes
+	for _f in $(seq 1 "$_frames"); do
+		same_pixels anim-one"$_f".png anim-farm"$_f".png || _same=no
+	done
+	if [ "$_rc" = 0 ] && [ "$_same" = yes ] && [ "$(grep -c 'frame [0-9]* done' anim-farm.log)" = "$_frames" ] &&
+	   ! same_pixels anim-farm1.png anim-farm"$_frames".png; then
+		pass "$_engine animation: $_frames frames as independent jobs = one machine's frames"
+	else
+		fail "$_engine animation through povray-farm (exit $_rc)"
+		cat anim-farm.log
+		ls
+	fi
+}
+
 finish() {
 	if [ "$failures" -gt 0 ]; then
 		echo "$test_name: $failures failure(s)"

@@ -3,8 +3,9 @@
 # Slurm cluster started here (munged, slurmctld, slurmd on localhost, as
 # root; Debian's slurm-wlm and munge are installed if missing), 3 and 7
 # strips as job arrays with the reduce and stitch steps as dependent jobs,
-# each stitched image against the one-machine frame-mode render; the
-# daemons are stopped again at the end.
+# each stitched image against the one-machine frame-mode render, and an
+# animation of 2 frames as one array task per frame; the daemons are
+# stopped again at the end.
 . "$(dirname "$0")/common.sh"
 
 require_patched
@@ -107,4 +108,7 @@ for preset in fast high; do
 	done
 done
 grep -h 'slurm jobs' slurm-*.log | head -n 1
+
+# an animation: one array task per frame
+check_farm_animation "$farm" slurm 2 +A0.3 +AM4
 finish

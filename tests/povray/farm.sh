@@ -4,7 +4,8 @@
 # render on one machine (two scenes, presets fast and high, +WT1 and +WT2);
 # the same strips without the hand-off are not; a strip killed in the
 # middle of its render is run again, and one that keeps failing is reported
-# and leaves no image behind.
+# and leaves no image behind; the frame size is read from an INI file;
+# an animation runs frame by frame.
 . "$(dirname "$0")/common.sh"
 
 require_patched
@@ -85,6 +86,26 @@ else
 	pass "no work files left behind"
 fi
 
+# the size from an INI file on the command line, read as POV-Ray reads it:
+# options before the first section only, later options win (the +W20
+# before the file, the file's Width=40 and +H50 before its later lines)
+cat >size.ini <<'EOF'
+; the frame size for povray-farm
+Width=40 ; overridden by the switch line below
++W96 +H50
+Height = 72
+[small]
+Width=10
+Height=10
+EOF
+if "$farm" --strips 3 --engine parallel --jobs 4 -- +W20 size.ini +I"$scene_edges" +A0.9 +AM4 +APfast +WT1 \
+	+Oini.png >ini.log 2>&1 && same_pixels edges-fast-wt1.png ini.png; then
+	pass "+W/+H from an INI file: 3 strips = one machine's 96x72"
+else
+	fail "the size from an INI file (image $(image_size ini.png 2>/dev/null))"
+	cat ini.log
+fi
+
 # the same strips, each with its own presample (no hand-off), are another
 # image: the hand-off is what makes them equal
 ref=edges-fast-wt1
@@ -144,41 +165,26 @@ else
 fi
 
 # an animation: each frame one job, under POV-Ray's own frame names
-sed 's/rotate y \* 33/rotate y * (33 + 40 * clock)/' "$scene_edges" >anim.pov
-render "$real_povray" anim-one.log +Ianim.pov +W64 +H48 +A0.9 +AM4 +KFI1 +KFF3 +Oanim-one.png ||
-	fail "one-machine animation failed"
-if "$farm" --strips 1 --jobs 4 -- +Ianim.pov +W64 +H48 +A0.9 +AM4 +KFI1 +KFF3 +Oanim-farm.png >anim-farm.log 2>&1 &&
-   [ "$(grep -c 'frame [123] done' anim-farm.log)" = 3 ] &&
-   same_pixels anim-one1.png anim-farm1.png && same_pixels anim-one3.png anim-farm3.png &&
-   ! same_pixels anim-farm1.png anim-farm3.png; then
-	pass "animation: 3 frames as jobs = one machine's frames"
-else
-	fail "animation through povray-farm"
-	cat anim-farm.log
-	ls
-fi
+check_farm_animation "$farm" parallel 2 +A0.9 +AM4
 
-# bad input names the problem
-if "$farm" --strips 0 -- +I"$scene_edges" +W96 +H72 +AM4 >bad.log 2>&1; then
-	fail "--strips 0 accepted"
-elif grep -q 'strips 0: must be 1..4096' bad.log; then
-	pass "--strips 0 refused with the valid range"
-else
-	fail "--strips 0: unclear message"; cat bad.log
-fi
-if "$farm" --strips 2 -- +I"$scene_edges" +AM4 >bad.log 2>&1; then
-	fail "no +W/+H accepted"
-elif grep -q 'must give +W and +H' bad.log; then
-	pass "missing +W/+H refused"
-else
-	fail "missing +W/+H: unclear message"; cat bad.log
-fi
-if "$farm" --strips 40 -- +I"$scene_edges" +W96 +H72 +AM4 >bad.log 2>&1; then
-	fail "40 strips of 72 rows accepted"
-elif grep -q 'takes 1..36 strips' bad.log; then
-	pass "too many strips refused with the valid range"
-else
-	fail "too many strips: unclear message"; cat bad.log
-fi
+# bad input names the problem: refused WHAT PATTERN FARM-ARGS...
+refused() {
+	_what=$1 _pattern=$2
+	shift 2
+	if "$farm" "$@" >bad.log 2>&1; then
+		fail "$_what accepted"
+	elif grep -q -- "$_pattern" bad.log; then
+		pass "$_what refused: $(cat bad.log)"
+	else
+		fail "$_what: unclear message"
+		cat bad.log
+	fi
+}
+refused "--strips 0" 'strips 0: must be 1..4096' --strips 0 -- +I"$scene_edges" +W96 +H72 +AM4
+refused "no +W/+H" 'no image width: give +W on the command line or Width= in an INI file' \
+	--strips 2 -- +I"$scene_edges" +AM4
+refused "an INI section that is not there" 'the INI file size.ini has no section \[none\]' \
+	--strips 2 -- 'size.ini[none]' +I"$scene_edges" +AM4
+refused "40 strips of 72 rows" 'takes 1..36 strips' --strips 40 -- +I"$scene_edges" +W96 +H72 +AM4
 
 finish
