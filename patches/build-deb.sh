@@ -2,26 +2,45 @@
 # build-deb.sh - Debian packages of POV-Ray with the flipaa patch series
 # (make deb), from Debian's own povray source package.
 #
-# Usage: build-deb.sh --srcdir TOP_SRCDIR --builddir TOP_BUILDDIR
+# Usage: build-deb.sh --flipaa-dist TARBALL [--srcdir TOP_SRCDIR]
+#                     [--builddir TOP_BUILDDIR]
+#
+# TARBALL is flipaa's own source distribution (make dist-gzip; make deb
+# makes it and passes it here).
+#
+# How the package carries libflipaa: built into povray, linked statically,
+# as make povray links it (patches/0001: a --with-libflipaa directory's
+# libflipaa.a is linked by file name).  POV-Ray is libflipaa's only user,
+# its ABI is not frozen (version-info 0:0:0) and an +AM4 image depends on
+# the kernels' exact bits, so a shared libflipaa package updated apart from
+# povray could change images.  The library's source is a second upstream
+# tarball of the source package (format 3.0 (quilt) component "flipaa",
+# unpacked in flipaa/), built with flipaa's own configure and Makefile.
 #
 # Steps:
 #   1. the source package povray 1:3.7.0.10-2, downloaded and checked as
 #      for make povray (build-povray.sh --fetch-only, same cache);
-#   2. extracted into TOP_BUILDDIR/build/deb/povray-3.7.0.10;
-#   3. the series of patches/ appended to debian/patches (quilt, DEP-3
-#      headers as they are), after one more patch generated here,
-#      flipaa-library.patch, which adds libflipaa's sources, povray-farm and
-#      a Makefile for them under flipaa/;
-#   4. debian/rules: libflipaa built before configure, configure given
-#      --with-libflipaa=flipaa, povray-farm and flipaa-stats installed
-#      beside /usr/bin/povray; a changelog entry for version
-#      1:3.7.0.10-2+flipaa1;
-#   5. dpkg-buildpackage -b -uc -us (a full compile of POV-Ray: about 15
-#      minutes on two cores; DEB_BUILD_OPTIONS is passed through, e.g.
-#      nocheck).
+#   2. extracted into TOP_BUILDDIR/build/deb/povray-3.7.0.10, TARBALL
+#      beside it as povray_3.7.0.10.orig-flipaa.tar.gz and unpacked in
+#      the tree's flipaa/;
+#   3. the series of patches/ copied to debian/patches/flipaa/ and appended
+#      to debian/patches/series (quilt; their DEP-3 headers as they are);
+#   4. debian/rules: libflipaa (static) and flipaa-stats built before
+#      POV-Ray's configure, which is given --with-libflipaa=flipaa;
+#      povray-farm and flipaa-stats installed beside /usr/bin/povray;
+#      debian/control: povray suggests what povray-farm runs on; a
+#      changelog entry for version 1:3.7.0.10-2+flipaa1;
+#   5. when root, the build dependencies (apt-get build-dep on the tree);
+#   6. dpkg-buildpackage -B -uc -us: the architecture-dependent package
+#      povray only (the others, povray-includes, fonts-povray, povray-doc,
+#      povray-examples, are Debian's unchanged and depend on povray without
+#      a version).  A full compile of POV-Ray, through ccache when
+#      installed (cache as for make povray).  DEB_BUILD_OPTIONS is passed
+#      through (default nocheck: make check-deb tests the package), with
+#      parallel=FLIPAA_JOBS (default 2) added.
 #
-# The packages land in TOP_BUILDDIR/build/deb/.  `apt install
-# ./povray_1%3a3.7.0.10-2+flipaa1_*.deb` replaces Debian's povray (the
+# The package lands in TOP_BUILDDIR/build/deb/.  `apt install
+# ./povray_3.7.0.10-2+flipaa1_*.deb` replaces Debian's povray (the
 # version sorts after it); `apt install --allow-downgrades
 # povray=1:3.7.0.10-2` brings Debian's back.
 
@@ -29,11 +48,13 @@ set -eu
 
 srcdir=
 builddir=
+dist=
 while [ $# -gt 0 ]; do
 	case "$1" in
 		--srcdir) srcdir=$2; shift 2 ;;
 		--builddir) builddir=$2; shift 2 ;;
-		-h|--help) sed -n '2,26p' "$0"; exit 0 ;;
+		--flipaa-dist) dist=$2; shift 2 ;;
+		-h|--help) sed -n '2,44p' "$0"; exit 0 ;;
 		*) echo "build-deb.sh: unknown argument '$1'" >&2; exit 2 ;;
 	esac
 done
@@ -49,103 +70,77 @@ start_time=$(date +%s)
 say() { echo "build-deb: [$(($(date +%s) - start_time)) s] $*"; }
 die() { echo "build-deb: error: $*" >&2; exit 1; }
 
+[ -n "$dist" ] || die "--flipaa-dist TARBALL is required (make deb makes it with make dist-gzip)"
+[ -f "$dist" ] || die "no flipaa source tarball $dist"
+dist=$(cd "$(dirname "$dist")" && pwd)/$(basename "$dist")
+
 # 1. the source package
 dsc=$(sh "$srcdir/patches/build-povray.sh" --srcdir "$srcdir" --builddir "$builddir" --fetch-only | tail -n 1)
 [ -f "$dsc" ] || die "build-povray.sh --fetch-only gave no source package"
 
-# 2. extract
+# 2. extract; the flipaa component
 rm -rf "$out"
 mkdir -p "$out"
 say "extracting $(basename "$dsc")"
 dpkg-source -x "$dsc" "$tree" >"$out/extract.log" 2>&1 || { cat "$out/extract.log" >&2; die "dpkg-source -x failed"; }
-rm -f "$out"/povray_*.orig.tar.gz
+cp "$dist" "$out/povray_3.7.0.10.orig-flipaa.tar.gz"
+mkdir "$tree/flipaa"
+tar -xzf "$dist" -C "$tree/flipaa" --strip-components=1 || die "cannot unpack $dist"
 
-# 3. debian/patches: the library as a patch, then the series
-lib=$out/lib-patch
-mkdir -p "$lib/a" "$lib/b/flipaa/src"
-for f in "$srcdir"/src/*.c "$srcdir"/src/*.h; do
-	cp "$f" "$lib/b/flipaa/src/"
+# 3. debian/patches: the series
+mkdir -p "$tree/debian/patches/flipaa"
+for p in $(sh "$srcdir/patches/build-povray.sh" --srcdir "$srcdir" --list-patches); do
+	cp "$srcdir/patches/$p" "$tree/debian/patches/flipaa/$p"
+	echo "flipaa/$p" >>"$tree/debian/patches/series"
 done
-cp "$srcdir/farm/povray-farm" "$lib/b/flipaa/povray-farm"
-cat >"$lib/b/flipaa/Makefile" <<'EOF'
-# Builds libflipaa (lib/libflipaa.a, include/flipaa.h) for POV-Ray's
-# configure --with-libflipaa=flipaa, and flipaa-stats.  Flags as in
-# libflipaa's own build: the kernels must give the same bits on every ISA.
-FA_CFLAGS = -std=c11 -ffp-contract=off -fno-fast-math -O2 $(CPPFLAGS) $(CFLAGS)
-ARCH := $(shell uname -m)
-ifneq (,$(filter x86_64 i386 i486 i586 i686,$(ARCH)))
-FA_CFLAGS += -DFLIPAA_HAVE_X86=1
-LIBSRC = $(filter-out src/flipaa-stats.c,$(wildcard src/*.c))
-else
-LIBSRC = $(filter-out src/flipaa-stats.c src/kernels_sse2.c src/kernels_sse41.c,$(wildcard src/*.c))
-endif
-LIBOBJ = $(LIBSRC:.c=.o)
 
-all: lib/libflipaa.a include/flipaa.h flipaa-stats
-
-src/kernels_sse2.o: FA_ISA = -msse2
-src/kernels_sse41.o: FA_ISA = -msse4.1
-src/%.o: src/%.c src/flipaa.h src/flipaa_impl.h
-	$(CC) $(FA_CFLAGS) $(FA_ISA) -c $< -o $@
-lib/libflipaa.a: $(LIBOBJ)
-	mkdir -p lib
-	$(AR) rcs $@ $(LIBOBJ)
-include/flipaa.h: src/flipaa.h
-	mkdir -p include
-	cp src/flipaa.h $@
-flipaa-stats: src/flipaa-stats.c lib/libflipaa.a
-	$(CC) $(FA_CFLAGS) $(LDFLAGS) src/flipaa-stats.c lib/libflipaa.a -lm -o $@
-clean:
-	rm -rf src/*.o lib include flipaa-stats
-.PHONY: all clean
-EOF
-{
-	cat <<'EOF'
-Description: libflipaa, the adaptive anti-aliasing kernel of Sampling_Method 4
- The C library the flipaa series links POV-Ray against (flipaa/src), a
- Makefile that builds it as flipaa/lib/libflipaa.a with flipaa/include for
- configure --with-libflipaa=flipaa, the flipaa-stats tool, and povray-farm,
- which renders a frame in strips on several machines.  Generated from the
- flipaa tree by patches/build-deb.sh.
-Author: flipaa project
-Forwarded: not-needed
----
-EOF
-	(cd "$lib" && diff -ruN a b) || true
-} >"$tree/debian/patches/flipaa-library.patch"
-echo flipaa-library.patch >>"$tree/debian/patches/series"
-for p in $(sed -e 's/#.*//' -e '/^[[:space:]]*$/d' "$srcdir/patches/series"); do
-	cp "$srcdir/patches/$p" "$tree/debian/patches/$p"
-	echo "$p" >>"$tree/debian/patches/series"
-done
-rm -rf "$lib"
-
-# 4. debian/rules and the changelog
-python3 - "$tree/debian/rules" <<'EOF'
+# 4. debian/rules, debian/control, the changelog
+python3 - "$tree/debian/rules" "$tree/debian/control" <<'PY'
 import sys
-p = sys.argv[1]
-s = open(p).read()
-old = "\tcd unix && ./prebuild.sh\n\tdh_auto_configure -- \\\n"
-assert old in s, "debian/rules: configure step not found"
-s = s.replace(old, "\t$(MAKE) -C flipaa\n" + old + "\t\t--with-libflipaa=flipaa \\\n")
+rules, control = sys.argv[1], sys.argv[2]
+s = open(rules).read()
+old = "\tdh_auto_configure -- \\\n"
+assert s.count(old) == 1, "debian/rules: dh_auto_configure not found"
+s = s.replace(old, old + "\t\t--with-libflipaa=flipaa \\\n")
 s += """
-# flipaa: povray-farm and flipaa-stats beside /usr/bin/povray
-execute_after_dh_auto_install:
-\tinstall -m 755 flipaa/povray-farm debian/tmp/usr/bin/povray-farm
-\tinstall -m 755 flipaa/flipaa-stats debian/tmp/usr/bin/flipaa-stats
+# flipaa: libflipaa (static) and flipaa-stats from the flipaa component,
+# with flipaa's own build, in flipaa/include and flipaa/lib where POV-Ray's
+# configure --with-libflipaa=flipaa looks for them
+execute_before_dh_auto_configure:
+\tcd flipaa && ./configure --prefix=/usr --disable-shared --with-pic \\
+\t\tCFLAGS="$(CFLAGS)" CPPFLAGS="$(CPPFLAGS)" LDFLAGS="$(LDFLAGS)"
+\t$(MAKE) -C flipaa src/libflipaa.la src/flipaa-stats
+\tmkdir -p flipaa/include flipaa/lib
+\tcp flipaa/src/flipaa.h flipaa/include/flipaa.h
+\tcp flipaa/src/.libs/libflipaa.a flipaa/lib/libflipaa.a
 
-execute_after_dh_auto_clean:
-\t-$(MAKE) -C flipaa clean
+# povray-farm and flipaa-stats beside /usr/bin/povray (povray.install
+# takes usr/bin); automake installs the library first for the program,
+# but it is linked into povray and has no package of its own
+execute_after_dh_auto_install:
+\t$(MAKE) -C flipaa install-binPROGRAMS install-binSCRIPTS DESTDIR=$(CURDIR)/debian/tmp
+\trm -f debian/tmp/usr/lib/libflipaa.a debian/tmp/usr/lib/libflipaa.la
 """
-open(p, "w").write(s)
-EOF
-grep -q 'execute_after_dh_auto_clean:' "$tree/debian/rules" || die "debian/rules not edited"
+# and cleaned with Debian's own steps
+old = "execute_after_dh_auto_clean:\n"
+assert s.count(old) == 1, "debian/rules: execute_after_dh_auto_clean not found"
+s = s.replace(old, old + "\tif [ -f flipaa/Makefile ]; then $(MAKE) -C flipaa distclean; fi\n"
+              "\trm -rf flipaa/include flipaa/lib\n")
+open(rules, "w").write(s)
+
+c = open(control).read()
+old = "Suggests: povray-doc, povray-examples\n"
+assert c.count(old) == 1, "debian/control: povray's Suggests not found"
+# povray-farm stitches with oiiotool and runs on GNU parallel or Slurm
+c = c.replace(old, "Suggests: povray-doc, povray-examples, openimageio-tools, parallel, slurm-client\n")
+open(control, "w").write(c)
+PY
 {
-	echo "povray ($version) unstable; urgency=medium"
+	echo "povray ($version) bookworm; urgency=medium"
 	echo
 	echo "  * Sampling_Method 4 (+AM4), adaptive anti-aliasing with libflipaa: the"
-	echo "    flipaa patch series added to debian/patches; povray-farm and"
-	echo "    flipaa-stats."
+	echo "    flipaa patch series in debian/patches/flipaa, libflipaa (linked"
+	echo "    statically) from the flipaa component; povray-farm and flipaa-stats."
 	echo
 	echo " -- flipaa project <flipaa@localhost>  $(date -R)"
 	echo
@@ -153,18 +148,33 @@ grep -q 'execute_after_dh_auto_clean:' "$tree/debian/rules" || die "debian/rules
 } >"$tree/debian/changelog.new"
 mv "$tree/debian/changelog.new" "$tree/debian/changelog"
 
-# 5. build dependencies and the build
-if [ "$(id -u)" = 0 ]; then
-	say "build dependencies"
-	DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
-		debhelper devscripts equivs >"$out/deps.log" 2>&1 || true
-	(cd "$tree" && mk-build-deps -i -r -t "apt-get -y -qq --no-install-recommends" debian/control) \
-		>>"$out/deps.log" 2>&1 || { tail -n 20 "$out/deps.log" >&2; die "cannot install the build dependencies"; }
+# 5. build dependencies
+if [ "$(id -u)" = 0 ] && ! (cd "$tree" && dpkg-checkbuilddeps -B) >/dev/null 2>&1; then
+	say "installing the build dependencies (apt-get build-dep; log in $out/deps.log)"
+	DEBIAN_FRONTEND=noninteractive apt-get build-dep -y --no-install-recommends "$tree" >"$out/deps.log" 2>&1 ||
+		{ apt-get update >>"$out/deps.log" 2>&1 &&
+		  DEBIAN_FRONTEND=noninteractive apt-get build-dep -y --no-install-recommends "$tree" >>"$out/deps.log" 2>&1; } ||
+		{ tail -n 20 "$out/deps.log" >&2; die "cannot install the build dependencies"; }
 fi
-say "dpkg-buildpackage -b (full POV-Ray build; log in $out/build.log)"
+
+# 6. the build
+if command -v ccache >/dev/null 2>&1; then
+	CXX="ccache g++"
+	CCACHE_DIR=${FLIPAA_CCACHE_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/flipaa/ccache}
+	CCACHE_BASEDIR=$tree
+	CCACHE_NOHASHDIR=1
+	mkdir -p "$CCACHE_DIR"
+	export CXX CCACHE_DIR CCACHE_BASEDIR CCACHE_NOHASHDIR
+fi
 jobs=${FLIPAA_JOBS:-2}
-(cd "$tree" && DEB_BUILD_OPTIONS="${DEB_BUILD_OPTIONS:-} parallel=$jobs" dpkg-buildpackage -b -uc -us) \
+opts=${DEB_BUILD_OPTIONS-nocheck}
+case " $opts " in
+	*" parallel="*) ;;
+	*) opts="$opts parallel=$jobs" ;;
+esac
+say "dpkg-buildpackage -B, DEB_BUILD_OPTIONS='$opts' (full POV-Ray build; log in $out/build.log)"
+(cd "$tree" && DEB_BUILD_OPTIONS=$opts dpkg-buildpackage -B -uc -us) \
 	>"$out/build.log" 2>&1 || { tail -n 40 "$out/build.log" >&2; die "dpkg-buildpackage failed (see $out/build.log)"; }
-ls "$out"/*.deb >/dev/null 2>&1 || die "no packages built"
+ls "$out"/povray_*.deb >/dev/null 2>&1 || die "no package built"
 say "done:"
 ls -1 "$out"/*.deb
