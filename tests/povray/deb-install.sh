@@ -125,12 +125,14 @@ if [ "$(dpkg-query -W -f='${Version}' povray)" = "$stock_version" ] && cmp -s st
 else
 	fail "Debian's povray not back (povray $(dpkg-query -W -f='${Version}' povray) installed)"
 fi
+# without +AP, which stock povray refuses as an unknown option
 # shellcheck disable=SC2086
-if render /usr/bin/povray back.log $args +Oback.png && grep -q 'Antialiasing.*(Method 2,' back.log &&
-   ! grep -q 'Method 4' back.log; then
+if render /usr/bin/povray back.log +I$scene +W96 +H72 +A0.3 +AM4 +Oback.png &&
+   grep -q 'Antialiasing.*(Method 2,' back.log && ! grep -q 'Method 4' back.log; then
 	pass "/usr/bin/povray renders +AM4 as method 2 again, as stock does"
 else
-	fail "/usr/bin/povray after the restore: not stock's +AM4 (method 2)"; grep -i 'method' back.log
+	fail "/usr/bin/povray after the restore: not stock's +AM4 (method 2)"
+	grep -i 'method' back.log || tail -n 3 back.log
 fi
 for t in povray-farm flipaa-stats; do
 	if [ -e /usr/bin/$t ]; then fail "/usr/bin/$t left behind"; else pass "/usr/bin/$t removed with the package"; fi
