@@ -32,6 +32,37 @@ void fa_row_gradients(const flipaa_frame *fr, const fa_store *st, int x0, int j,
 	fr->k->gradients(&job);
 }
 
+/* 16 buckets per octave: gradients below 16 are their own bucket, then
+ * (n - 3) * 16 + the next 4 bits below the leading one of an n-bit
+ * gradient; 4 * FA_ENC_ONE (18 bits) is bucket 239 at most. */
+uint8_t fa_grad_bucket(uint32_t g)
+{
+	int n;
+	if (g < 16)
+		return (uint8_t)g;
+	n = 31 - __builtin_clz(g);
+	return (uint8_t)(16 * (n - 3) + ((g >> (n - 4)) & 15));
+}
+
+/* The largest pair-wise gradient of one pixel of the frame store (its
+ * samples are finite: its bucket is not FA_BUCKET_BAD). */
+static uint64_t pixel_gmax(const flipaa_frame *fr, int i, int j)
+{
+	fa_ref refs[4];
+	const fa_sample *s[4];
+	int k = fa_pixel_refs(fr->cfg.primary, i, j, refs), a, b;
+	uint32_t gmax = 0;
+	for (a = 0; a < k; a++)
+		s[a] = &fr->store.s[fa_store_index(&fr->store, &refs[a])];
+	for (a = 0; a < k; a++)
+		for (b = a + 1; b < k; b++) {
+			uint32_t g = fa_gradient(s[a]->e, s[b]->e);
+			if (g > gmax)
+				gmax = g;
+		}
+	return gmax;
+}
+
 /* FLIPAA_FLAG_BLOCK2X2: FA_DECIDE_BLOCK on every pixel of each aligned 2x2
  * block (whole inside `decide`, or cut by the image or window border) in
  * which some pixel has FA_DECIDE_SELF. */
@@ -51,6 +82,28 @@ static void decide_blocks(const flipaa_rect *decide, uint8_t *decision)
 						decision[(size_t)(yy - decide->y0) * dw + (xx - decide->x0)] |= FA_DECIDE_BLOCK;
 		}
 	}
+}
+
+void fa_decide_frame(flipaa_frame *fr)
+{
+	const flipaa_rect *win = &fr->win;
+	int ww = win->x1 - win->x0, j, p;
+	/* the threshold's bucket: at most 4 * FA_ENC_ONE, so a larger
+	 * threshold refines no finite pixel (no bucket is above it) */
+	uint32_t above = fr->refine_above > 4u * FA_ENC_ONE ? 4u * FA_ENC_ONE : (uint32_t)fr->refine_above;
+	unsigned tb = fa_grad_bucket(above);
+	for (j = win->y0; j < win->y1; j++) {
+		uint8_t *d = fr->decision + (size_t)(j - win->y0) * ww;
+		for (p = 0; p < ww; p++) {
+			unsigned b = d[p];
+			if (b == tb && fr->refine_above < 4u * FA_ENC_ONE)
+				d[p] = pixel_gmax(fr, win->x0 + p, j) > fr->refine_above ? FA_DECIDE_SELF : 0;
+			else
+				d[p] = (b == FA_BUCKET_BAD || b > tb) ? FA_DECIDE_SELF : 0;
+		}
+	}
+	if (fr->cfg.flags & FLIPAA_FLAG_BLOCK2X2)
+		decide_blocks(win, fr->decision);
 }
 
 void fa_decide(const flipaa_frame *fr, const fa_store *st, const flipaa_rect *decide,

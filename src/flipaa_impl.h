@@ -180,6 +180,11 @@ struct flipaa_frame {
 	float inv_gamma;
 
 	fa_store store;           /* FRAME mode only */
+	uint8_t *decision;        /* FRAME mode: one byte per pixel of the window
+	                             (row-major), inside store's allocation: the
+	                             gradient bucket after the presample pass
+	                             (fa_grad_bucket), the FA_DECIDE_* bits after
+	                             flipaa_frame_finish_presample */
 	int presample_done;
 	int threshold_known;
 	double threshold;         /* gradient units */
@@ -268,6 +273,17 @@ void fa_scratch_free(const flipaa_config *cfg, fa_scratch *sc);
 
 /* Gradients of the pixels (x0 .. x0 + rb->n - 1, j) from store st. */
 void fa_row_gradients(const flipaa_frame *fr, const fa_store *st, int x0, int j, fa_rowbuf *rb);
+
+/* Decide once (FRAME mode): the presample pass's reduction keeps one byte
+ * per pixel, a monotone bucket of its largest gradient (FA_BUCKET_BAD for a
+ * non-finite sample), so the decisions need no second gradient pass: a
+ * bucket wholly above or below the threshold decides, and only the pixels
+ * in the threshold's own bucket (1/16 of an octave of gradients) have
+ * their gradients computed again. */
+#define FA_BUCKET_BAD 255u
+uint8_t fa_grad_bucket(uint32_t gmax);
+/* The buckets of fr->decision into the decisions of the whole window. */
+void fa_decide_frame(flipaa_frame *fr);
 /* The decisions of the pixels of rect `decide` into sc->decision (row-major,
  * rect width per row), from the samples of st.  If mean_of is not NULL, the
  * gradient sums of its pixels are added to *gsum and their pair count to

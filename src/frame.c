@@ -101,18 +101,20 @@ flipaa_status flipaa_frame_create(const flipaa_config *cfg, int width, int heigh
 	}
 
 	if (cfg->threshold_mode == FLIPAA_THRESHOLD_FRAME) {
-		size_t bytes;
+		size_t samples, pixels = (size_t)(f->win.x1 - f->win.x0) * (size_t)(f->win.y1 - f->win.y0);
 		fa_store_ranges(cfg->primary, &f->win, &f->store);
-		if (!fa_mul_size(f->store.count, sizeof(fa_sample), &bytes)) {
+		/* one block: the samples, then a byte per pixel of the window */
+		if (!fa_mul_size(f->store.count, sizeof(fa_sample), &samples) || samples > SIZE_MAX - pixels) {
 			fa_free(cfg, f);
 			return FLIPAA_ERROR_NOMEM;
 		}
-		f->store.s = (fa_sample *)fa_alloc(cfg, bytes);
+		f->store.s = (fa_sample *)fa_alloc(cfg, samples + pixels);
 		if (!f->store.s) {
 			fa_free(cfg, f);
 			return FLIPAA_ERROR_NOMEM;
 		}
-		memset(f->store.s, 0, bytes);
+		memset(f->store.s, 0, samples + pixels);
+		f->decision = (uint8_t *)f->store.s + samples;
 	} else if (cfg->threshold_mode == FLIPAA_THRESHOLD_FIXED) {
 		set_threshold(f, cfg->threshold_fixed);
 	} else {
@@ -138,7 +140,8 @@ size_t flipaa_frame_bytes(const flipaa_frame *frame)
 {
 	if (!frame)
 		return 0;
-	return sizeof *frame + (frame->store.s ? frame->store.count * sizeof(fa_sample) : 0);
+	return sizeof *frame + (frame->store.s ? frame->store.count * sizeof(fa_sample) +
+	                        (size_t)(frame->win.x1 - frame->win.x0) * (size_t)(frame->win.y1 - frame->win.y0) : 0);
 }
 
 flipaa_isa flipaa_frame_isa(const flipaa_frame *frame)
@@ -220,12 +223,17 @@ flipaa_status flipaa_frame_finish_presample(flipaa_frame *frame)
 	if (status != FLIPAA_OK)
 		return status;
 	pairs = fa_primary_pairs(frame->cfg.primary);
-	/* exact integer sum: the same bits for any tiling or thread count */
+	/* exact integer sum: the same bits for any tiling or thread count; each
+	 * pixel's gradient bucket kept for the decisions (fa_decide_frame) */
 	for (j = frame->win.y0; j < frame->win.y1; j++) {
+		uint8_t *bucket = frame->decision + (size_t)(j - frame->win.y0) * (size_t)rb->n;
 		fa_row_gradients(frame, &frame->store, frame->win.x0, j, rb);
 		for (p = 0; p < rb->n; p++) {
-			if (rb->bad[p])
+			if (rb->bad[p]) {
+				bucket[p] = FA_BUCKET_BAD;
 				continue;
+			}
+			bucket[p] = fa_grad_bucket(rb->gmax[p]);
 			sum += rb->gsum[p];
 			count += (uint64_t)pairs;
 		}
@@ -239,6 +247,7 @@ flipaa_status flipaa_frame_finish_presample(flipaa_frame *frame)
 	}
 	mean = count ? ((double)sum / (double)count) / FA_ENC_ONE : 0.0;
 	set_threshold(frame, clamp_threshold(frame, frame->cfg.threshold_scale * mean));
+	fa_decide_frame(frame);
 	frame->presample_done = 1;
 	return FLIPAA_OK;
 }

@@ -78,11 +78,16 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
                                 int j, const fa_tracer *tr, void *call, fa_scratch *sc, int want_counts)
 {
 	const flipaa_rect *tile = &pl->tile;
-	int tw = tile->x1 - tile->x0, dw = pl->decide.x1 - pl->decide.x0, p, k = 0, ch;
+	int tw = tile->x1 - tile->x0, p, k = 0, ch;
+	/* frame mode decided the whole window once; one-pass modes the tile's
+	 * decision rectangle */
+	const flipaa_rect *dr = pl->one_pass ? &pl->decide : &fr->win;
+	const uint8_t *drow = (pl->one_pass ? sc->decision : fr->decision) +
+	                      (size_t)(j - dr->y0) * (size_t)(dr->x1 - dr->x0) + (size_t)(tile->x0 - dr->x0);
 	fa_resolve_job job;
 	for (p = 0; p < tw; p++) {
 		int x = tile->x0 + p, finite_prims;
-		uint8_t decision = sc->decision[(size_t)(j - pl->decide.y0) * dw + (x - pl->decide.x0)];
+		uint8_t decision = drow[p];
 		fa_pixel px;
 		fa_refined ref;
 		memset(&ref, 0, sizeof ref);
@@ -174,8 +179,10 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 	if (pl.one_pass)
 		fa_store_ranges(cfg->primary, &pl.decide, &own_store);
 	memset(&size, 0, sizeof size);
-	size.row = (size_t)(pl.decide.x1 - pl.decide.x0);
-	size.decide = size.row * (size_t)(pl.decide.y1 - pl.decide.y0);
+	if (pl.one_pass) {
+		size.row = (size_t)(pl.decide.x1 - pl.decide.x0);
+		size.decide = size.row * (size_t)(pl.decide.y1 - pl.decide.y0);
+	}
 	size.resolve = (size_t)tw;
 	size.tile = (size_t)tw * (size_t)th;
 	size.samples = pl.one_pass ? own_store.count : 0;
@@ -194,10 +201,10 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 		if (status != FLIPAA_OK)
 			goto done;
 		st = &own_store;
+		fa_decide(frame, st, &pl.decide, tile, &sc, &gsum, &gcount);
 	} else {
 		st = &frame->store;
 	}
-	fa_decide(frame, st, &pl.decide, pl.one_pass ? tile : NULL, &sc, &gsum, &gcount);
 	for (j = tile->y0; j < tile->y1; j++) {
 		status = render_row(frame, st, &pl, j, &tr, call, &sc, counts != NULL);
 		if (status != FLIPAA_OK)
