@@ -16,10 +16,14 @@ void fa_row_gradients(const flipaa_frame *fr, const fa_store *st, int x0, int j,
 		uint8_t bad = 0;
 		k = fa_pixel_refs(fr->cfg.primary, x0 + p, j, refs);
 		for (s = 0; s < k; s++) {
-			const fa_sample *smp = &st->s[fa_store_index(st, &refs[s])];
+			const fa_stored *smp = &st->s[fa_store_index(st, &refs[s])];
+			uint16_t e[4] = { 0, 0, 0, 0 };
+			if (fa_stored_bad(smp))
+				bad = 1;
+			else
+				fa_encode_stored(fr, smp, e);
 			for (ch = 0; ch < 4; ch++)
-				rb->e[(s * 4 + ch) * n + p] = smp->e[ch];
-			bad |= smp->bad;
+				rb->e[(s * 4 + ch) * n + p] = e[ch];
 		}
 		rb->bad[p] = bad;
 	}
@@ -49,14 +53,14 @@ uint8_t fa_grad_bucket(uint32_t g)
 static uint64_t pixel_gmax(const flipaa_frame *fr, int i, int j)
 {
 	fa_ref refs[4];
-	const fa_sample *s[4];
+	uint16_t e[4][4];
 	int k = fa_pixel_refs(fr->cfg.primary, i, j, refs), a, b;
 	uint32_t gmax = 0;
 	for (a = 0; a < k; a++)
-		s[a] = &fr->store.s[fa_store_index(&fr->store, &refs[a])];
+		fa_encode_stored(fr, &fr->store.s[fa_store_index(&fr->store, &refs[a])], e[a]);
 	for (a = 0; a < k; a++)
 		for (b = a + 1; b < k; b++) {
-			uint32_t g = fa_gradient(s[a]->e, s[b]->e);
+			uint32_t g = fa_gradient(e[a], e[b]);
 			if (g > gmax)
 				gmax = g;
 		}

@@ -141,7 +141,7 @@ extern "C" {
 #define FLIPAA_TREE_MAX_DEPTH 4
 
 /** Bytes of frame store per unique primary sample (see "Memory"). */
-#define FLIPAA_SAMPLE_BYTES 32
+#define FLIPAA_SAMPLE_BYTES 20
 
 /** Offset `a` of the FLIPQUAD pattern: T = (a,0), R = (1,a), B = (1-a,1),
  *  L = (0,1-a).  1/4 (the public shader's choice) keeps every sample on a

@@ -11,6 +11,7 @@
 #define FLIPAA_EXPERIMENTAL_API 1
 #include "flipaa.h"
 
+#include <math.h>
 #include <stdatomic.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -19,14 +20,21 @@
  * gradient of 1 (gradient units) is FA_ENC_ONE integer units. */
 #define FA_ENC_ONE 65535u
 
-/* One primary sample in a store (FLIPAA_SAMPLE_BYTES bytes). */
+/* A traced sample as the refinement strategies see it: colour, encoding
+ * and the non-finite flag. */
 typedef struct fa_sample {
 	float c[5];      /* linear r, g, b, filter, transmit */
 	uint16_t e[4];   /* encoded r, g, b, transmit (0 when transmit is unused) */
 	uint8_t bad;     /* nonzero: some channel was NaN or infinite */
-	uint8_t pad[3];
 } fa_sample;
-_Static_assert(sizeof(fa_sample) == FLIPAA_SAMPLE_BYTES, "flipaa.h promises this record size");
+
+/* One primary sample in a store (FLIPAA_SAMPLE_BYTES bytes): the colour
+ * only, as traced.  Its encoding is a table look-up away (fa_encode) and
+ * costs less to redo than to keep; the flag is the colour's own. */
+typedef struct fa_stored {
+	float c[5];      /* linear r, g, b, filter, transmit */
+} fa_stored;
+_Static_assert(sizeof(fa_stored) == FLIPAA_SAMPLE_BYTES, "flipaa.h promises this record size");
 
 /* Sample classes: samples on horizontal pixel edges (H), on vertical pixel
  * edges (V) and on 2x2 block centres (C, FLIPTRI only).  A sample is named by
@@ -48,7 +56,7 @@ typedef struct fa_class_range {
 typedef struct fa_store {
 	fa_class_range cls[FA_CLASSES];
 	size_t count;
-	fa_sample *s;
+	fa_stored *s;
 } fa_store;
 
 typedef struct fa_ref {
@@ -169,6 +177,53 @@ static inline int fa_primary_pairs(flipaa_primary primary)
 	return primary == FLIPAA_PRIMARY_FLIPTRI ? 3 : 6;
 }
 
+/* ---- trace.c: the display encoding ---------------------------------------- */
+/* enc(c) = (uint16)(powf(c, inv_gamma) * FA_ENC_ONE + 0.5f) for 0 < c < 1
+ * (0 below, FA_ENC_ONE from 1 on), by table: up[k] is the smallest float
+ * whose enc is at least k, found with powf itself, so enc(c) is the number
+ * of up[] at or below c (enc is monotone in c; test_encode checks every
+ * float against powf).  An index by the float's exponent and top mantissa
+ * bits starts the count within a step or two of it. */
+#define FA_ENC_OCTAVES 127   /* exponent fields 0 (subnormal) .. 126 below 1 */
+typedef struct fa_encoder {
+	float inv_gamma;
+	int linear;                    /* inv_gamma == 1: no table */
+	float *up;                     /* [FA_ENC_ONE + 2]: up[FA_ENC_ONE + 1] = 2 stops the count */
+	uint16_t *start;               /* enc of each bucket's first float */
+	uint32_t first[FA_ENC_OCTAVES];/* each exponent's first bucket */
+	uint8_t shift[FA_ENC_OCTAVES]; /* mantissa bits dropped for its bucket */
+	void *mem;                     /* the one allocation of up and start */
+	size_t bytes;
+} fa_encoder;
+
+flipaa_status fa_encoder_init(const flipaa_config *cfg, fa_encoder *en);
+void fa_encoder_free(const flipaa_config *cfg, fa_encoder *en);
+/* The encoding by powf, the specification the table follows. */
+uint16_t fa_encode_powf(float c, float inv_gamma);
+static inline uint16_t fa_encode(const fa_encoder *en, float c)
+{
+	union { float f; uint32_t u; } v;
+	uint32_t e;
+	if (!(c > 0.0f))
+		return 0;
+	if (c >= 1.0f)
+		return (uint16_t)FA_ENC_ONE;
+	if (en->linear)
+		return (uint16_t)(c * (float)FA_ENC_ONE + 0.5f);
+	v.f = c;
+	e = en->start[en->first[v.u >> 23] + ((v.u & 0x7fffffu) >> en->shift[v.u >> 23])];
+	while (c >= en->up[e + 1])
+		e++;
+	return (uint16_t)e;
+}
+
+/* nonzero if a stored colour has a NaN or infinite channel */
+static inline int fa_stored_bad(const fa_stored *s)
+{
+	return !(isfinite(s->c[0]) && isfinite(s->c[1]) && isfinite(s->c[2]) && isfinite(s->c[3]) &&
+	         isfinite(s->c[4]));
+}
+
 /* ---- the frame --------------------------------------------------------- */
 typedef struct fa_refiner fa_refiner;
 
@@ -177,7 +232,7 @@ struct flipaa_frame {
 	int width, height;
 	flipaa_rect win;
 	const fa_kernels *k;
-	float inv_gamma;
+	fa_encoder enc;
 
 	fa_store store;           /* FRAME mode only */
 	uint8_t *decision;        /* FRAME mode: one byte per pixel of the window
@@ -225,6 +280,10 @@ void fa_tracer_init(fa_tracer *tr, flipaa_trace_fn fn, void *user, flipaa_stats 
 int fa_trace_packet(const fa_tracer *tr, fa_packet *p, unsigned kind);
 /* Colour, encoded colour and non-finite flag of lane l of a traced packet. */
 void fa_fill_sample(const flipaa_frame *fr, fa_sample *s, const fa_packet *p, int l);
+/* The same of a stored sample. */
+void fa_expand_sample(const flipaa_frame *fr, fa_sample *s, const fa_stored *st);
+/* Encoded r, g, b, t of a finite stored sample into e[0..3]. */
+static inline void fa_encode_stored(const flipaa_frame *fr, const fa_stored *s, uint16_t e[4]);
 /* Trace the samples of st: in frame mode those owned by pixels of `own`,
  * in one-pass mode all of them (own == NULL). */
 flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_rect *own,
@@ -257,7 +316,7 @@ typedef struct fa_scratch {
 	float *refined_sum;   /* [5 ch][resolve] refinement samples' weighted sums */
 	float *count;         /* [resolve] total weight of the pixel's samples */
 	float *prim_weight;   /* [resolve] weight of each primary sample */
-	fa_sample *samples;   /* [samples] */
+	fa_stored *samples;   /* [samples] */
 	float *out;           /* [tile][5] staged output: written out only when the
 	                         whole tile succeeded, so an aborted call writes nothing */
 	uint8_t *counts;      /* [tile] staged sample counts */
@@ -366,5 +425,13 @@ extern const fa_refiner fa_refiner_tree;
 /* The strategy a configuration asks for, chosen once by flipaa_frame_create;
  * NULL when cfg->refine is NONE (nothing is refined). */
 const fa_refiner *fa_select_refiner(const flipaa_config *cfg);
+
+static inline void fa_encode_stored(const flipaa_frame *fr, const fa_stored *s, uint16_t e[4])
+{
+	e[0] = fa_encode(&fr->enc, s->c[0]);
+	e[1] = fa_encode(&fr->enc, s->c[1]);
+	e[2] = fa_encode(&fr->enc, s->c[2]);
+	e[3] = fr->cfg.use_transmit ? fa_encode_powf(s->c[4], 1.0f) : 0;
+}
 
 #endif /* FLIPAA_IMPL_H */

@@ -90,7 +90,10 @@ flipaa_status flipaa_frame_create(const flipaa_config *cfg, int width, int heigh
 	f->height = height;
 	f->win = window ? *window : whole;
 	f->k = k;
-	f->inv_gamma = (float)(1.0 / cfg->gamma);
+	if (fa_encoder_init(cfg, &f->enc) != FLIPAA_OK) {
+		fa_free(cfg, f);
+		return FLIPAA_ERROR_NOMEM;
+	}
 	atomic_init(&f->grad_sum, 0);
 	atomic_init(&f->grad_count, 0);
 	f->refiner = fa_select_refiner(cfg);
@@ -104,12 +107,14 @@ flipaa_status flipaa_frame_create(const flipaa_config *cfg, int width, int heigh
 		size_t samples, pixels = (size_t)(f->win.x1 - f->win.x0) * (size_t)(f->win.y1 - f->win.y0);
 		fa_store_ranges(cfg->primary, &f->win, &f->store);
 		/* one block: the samples, then a byte per pixel of the window */
-		if (!fa_mul_size(f->store.count, sizeof(fa_sample), &samples) || samples > SIZE_MAX - pixels) {
+		if (!fa_mul_size(f->store.count, sizeof(fa_stored), &samples) || samples > SIZE_MAX - pixels) {
+			fa_encoder_free(cfg, &f->enc);
 			fa_free(cfg, f);
 			return FLIPAA_ERROR_NOMEM;
 		}
-		f->store.s = (fa_sample *)fa_alloc(cfg, samples + pixels);
+		f->store.s = (fa_stored *)fa_alloc(cfg, samples + pixels);
 		if (!f->store.s) {
+			fa_encoder_free(cfg, &f->enc);
 			fa_free(cfg, f);
 			return FLIPAA_ERROR_NOMEM;
 		}
@@ -133,6 +138,7 @@ void flipaa_frame_destroy(flipaa_frame *frame)
 		return;
 	cfg = frame->cfg;
 	fa_free(&cfg, frame->store.s);
+	fa_encoder_free(&cfg, &frame->enc);
 	fa_free(&cfg, frame);
 }
 
@@ -140,7 +146,7 @@ size_t flipaa_frame_bytes(const flipaa_frame *frame)
 {
 	if (!frame)
 		return 0;
-	return sizeof *frame + (frame->store.s ? frame->store.count * sizeof(fa_sample) +
+	return sizeof *frame + frame->enc.bytes + (frame->store.s ? frame->store.count * sizeof(fa_stored) +
 	                        (size_t)(frame->win.x1 - frame->win.x0) * (size_t)(frame->win.y1 - frame->win.y0) : 0);
 }
 

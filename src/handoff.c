@@ -765,7 +765,7 @@ flipaa_status flipaa_samples_save(const flipaa_frame *frame, const char *tag, co
 		           FLIPAA_STATS_TAG_MAX);
 	if (!samples_header(frame, tag, &t))
 		return say(msg, msg_size, FLIPAA_ERROR_NOMEM, "out of memory");
-	bytes = frame->store.count * sizeof(fa_sample);
+	bytes = frame->store.count * sizeof(fa_stored);
 	h = fnv1a64_more(fnv1a64(t.p, t.n), frame->store.s, bytes);
 	fp = part_open(path, what, &tmp, &st, msg, msg_size);
 	if (!fp) {
@@ -829,7 +829,7 @@ flipaa_status flipaa_samples_load(flipaa_frame *frame, const char *tag, const ch
 			         "this render expects '%.*s' there", path, (int)(nl ? nl - (t.p + ls) : 0), t.p + ls);
 		goto out;
 	}
-	bytes = frame->store.count * sizeof(fa_sample);
+	bytes = frame->store.count * sizeof(fa_stored);
 	if (fread(frame->store.s, 1, bytes, fp) != bytes ||
 	    !fgets(check, sizeof check, fp) || fgetc(fp) != EOF) {
 		st = say(msg, msg_size, FLIPAA_ERROR_STATS, "presample samples file '%s' is cut short or too long", path);
@@ -845,7 +845,7 @@ flipaa_status flipaa_samples_load(flipaa_frame *frame, const char *tag, const ch
 	}
 out:
 	if (st != FLIPAA_OK && frame->store.s)
-		memset(frame->store.s, 0, frame->store.count * sizeof(fa_sample));
+		memset(frame->store.s, 0, frame->store.count * sizeof(fa_stored));
 	if (fp)
 		fclose(fp);
 	free(head);

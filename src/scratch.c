@@ -27,7 +27,7 @@ flipaa_status fa_scratch_alloc(const flipaa_config *cfg, const fa_scratch_size *
 	};
 	const size_t elem[PARTS] = {
 		sizeof(uint16_t), 1, sizeof(uint32_t), sizeof(uint32_t), 1,
-		sizeof(float), sizeof(float), sizeof(float), sizeof(float), sizeof(fa_sample),
+		sizeof(float), sizeof(float), sizeof(float), sizeof(float), sizeof(fa_stored),
 		sizeof(float), 1
 	};
 	size_t offset[PARTS], total = 0;
@@ -53,7 +53,7 @@ flipaa_status fa_scratch_alloc(const flipaa_config *cfg, const fa_scratch_size *
 	sc->refined_sum = FA_PART(float *, PART_REFINED_SUM);
 	sc->count = FA_PART(float *, PART_COUNT);
 	sc->prim_weight = FA_PART(float *, PART_PRIM_WEIGHT);
-	sc->samples = FA_PART(fa_sample *, PART_SAMPLES);
+	sc->samples = FA_PART(fa_stored *, PART_SAMPLES);
 	sc->out = FA_PART(float *, PART_OUT);
 	sc->counts = FA_PART(uint8_t *, PART_COUNTS);
 #undef FA_PART

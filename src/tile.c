@@ -39,31 +39,39 @@ static void plan_tile(const flipaa_frame *fr, const flipaa_rect *tile, fa_tile_p
 	pl->decide = dec;
 }
 
-/* Pixel (x, j), column p of a tile tw wide: its primary samples into px,
- * their colours into the resolve buffer (non-finite ones as 0) and the
- * number of finite ones into *finite_prims. */
+/* Pixel (x, j), column p of a tile tw wide: its primary samples' colours
+ * into the resolve buffer (non-finite ones as 0) and the number of finite
+ * ones into *finite_prims; for a pixel to refine (refine != 0) also the
+ * samples with their encoding into px (the strategies' view, kept in *full). */
 static void gather_pixel(const flipaa_frame *fr, const fa_store *st, int x, int j, int p, int tw,
-                         fa_scratch *sc, fa_pixel *px, int *finite_prims)
+                         int refine, fa_scratch *sc, fa_pixel *px, fa_sample full[4], int *finite_prims)
 {
 	fa_ref refs[4];
 	int s, ch;
 	px->i = x;
 	px->j = j;
 	px->k = fa_pixel_refs(fr->cfg.primary, x, j, refs);
-	px->have_range = 0;
 	*finite_prims = 0;
+	for (s = 0; s < px->k; s++) {
+		const fa_stored *smp = &st->s[fa_store_index(st, &refs[s])];
+		int bad = fa_stored_bad(smp);
+		for (ch = 0; ch < 5; ch++)
+			sc->prim_colour[(s * 5 + ch) * tw + p] = bad ? 0.0f : smp->c[ch];
+		*finite_prims += !bad;
+		if (refine)
+			fa_expand_sample(fr, &full[s], smp);
+	}
+	if (!refine)
+		return;
+	px->have_range = 0;
 	memset(px->lo, 0, sizeof px->lo);
 	memset(px->hi, 0, sizeof px->hi);
 	for (s = 0; s < 4; s++)
-		px->prim[s] = NULL;
+		px->prim[s] = s < px->k ? &full[s] : NULL;
 	for (s = 0; s < px->k; s++) {
-		const fa_sample *smp = &st->s[fa_store_index(st, &refs[s])];
-		px->prim[s] = smp;
-		for (ch = 0; ch < 5; ch++)
-			sc->prim_colour[(s * 5 + ch) * tw + p] = smp->bad ? 0.0f : smp->c[ch];
+		const fa_sample *smp = &full[s];
 		if (smp->bad)
 			continue;
-		(*finite_prims)++;
 		for (ch = 0; ch < 4; ch++) {
 			if (!px->have_range || smp->e[ch] < px->lo[ch]) px->lo[ch] = smp->e[ch];
 			if (!px->have_range || smp->e[ch] > px->hi[ch]) px->hi[ch] = smp->e[ch];
@@ -87,13 +95,14 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 	fa_resolve_job job;
 	for (p = 0; p < tw; p++) {
 		int x = tile->x0 + p, finite_prims;
-		uint8_t decision = drow[p];
+		int refine = drow[p] && fr->refiner;
 		fa_pixel px;
+		fa_sample full[4];
 		fa_refined ref;
 		memset(&ref, 0, sizeof ref);
-		gather_pixel(fr, st, x, j, p, tw, sc, &px, &finite_prims);
+		gather_pixel(fr, st, x, j, p, tw, refine, sc, &px, full, &finite_prims);
 		k = px.k;
-		if (decision && fr->refiner) {
+		if (refine) {
 			flipaa_status status;
 			tr->stats->pixels_refined++;
 			status = fr->refiner->refine(fr, tr, call, &px, &ref);

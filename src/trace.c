@@ -8,6 +8,7 @@
 #include "flipaa_impl.h"
 
 #include <math.h>
+#include <string.h>
 
 void fa_tracer_init(fa_tracer *tr, flipaa_trace_fn fn, void *user, flipaa_stats *stats)
 {
@@ -46,7 +47,7 @@ int fa_trace_packet(const fa_tracer *tr, fa_packet *p, unsigned kind)
 	return tr->fn(&a);
 }
 
-static uint16_t encode_channel(float c, float inv_gamma)
+uint16_t fa_encode_powf(float c, float inv_gamma)
 {
 	float e;
 	if (!(c > 0.0f))
@@ -57,28 +58,134 @@ static uint16_t encode_channel(float c, float inv_gamma)
 	return (uint16_t)(e * (float)FA_ENC_ONE + 0.5f);
 }
 
-static uint16_t encode_linear(float c)
+static float float_of(uint32_t u)
 {
-	if (!(c > 0.0f))
-		return 0;
-	if (c >= 1.0f)
-		return (uint16_t)FA_ENC_ONE;
-	return (uint16_t)(c * (float)FA_ENC_ONE + 0.5f);
+	union { float f; uint32_t u; } v;
+	v.u = u;
+	return v.f;
+}
+
+static uint32_t bits_of(float f)
+{
+	union { float f; uint32_t u; } v;
+	v.f = f;
+	return v.u;
+}
+
+/* The smallest float in (0, 1) whose encoding is at least k (1.0 if none):
+ * from a guess in double precision, walked to the exact boundary (a few
+ * floats), by bisection if the guess is far off. */
+static uint32_t threshold_bits(uint32_t k, float ig)
+{
+	const uint32_t one = 0x3f800000u;
+	double g = pow(((double)k - 0.5) / FA_ENC_ONE, 1.0 / (double)ig);
+	uint32_t u = g >= 1.0 ? one - 1 : (g <= 0.0 ? 1u : bits_of((float)g)), lo, hi;
+	int steps;
+	if (u < 1) u = 1;
+	if (u >= one) u = one - 1;
+	for (steps = 0; steps < 64; steps++) {
+		/* invariant sought: enc(u) >= k and enc(u - 1) < k */
+		if (fa_encode_powf(float_of(u), ig) >= k) {
+			if (u == 1 || fa_encode_powf(float_of(u - 1), ig) < k)
+				return u;
+			u--;
+		} else {
+			if (u == one - 1)
+				return one;
+			u++;
+		}
+	}
+	/* bisection over (0, 1): lo fails, hi passes */
+	lo = 0;
+	hi = one;
+	while (hi - lo > 1) {
+		uint32_t mid = lo + (hi - lo) / 2;
+		if (fa_encode_powf(float_of(mid), ig) >= k)
+			hi = mid;
+		else
+			lo = mid;
+	}
+	return hi;
+}
+
+flipaa_status fa_encoder_init(const flipaa_config *cfg, fa_encoder *en)
+{
+	const float ig = (float)(1.0 / cfg->gamma);
+	uint32_t k, oct, nb, ns;
+	uint32_t crossings[FA_ENC_OCTAVES];
+	int extra = 0;
+	memset(en, 0, sizeof *en);
+	en->inv_gamma = ig;
+	en->linear = ig == 1.0f;
+	if (en->linear)
+		return FLIPAA_OK;
+	/* per exponent, enough buckets for about one encoded step each; a
+	 * budget of 2^18 buckets coarsens all of them alike (large 1/gamma) */
+	for (oct = 0; oct < FA_ENC_OCTAVES; oct++) {
+		uint32_t u0 = oct == 0 ? 1u : oct << 23, u1 = (oct << 23) | 0x7fffffu;
+		crossings[oct] = (uint32_t)(fa_encode_powf(float_of(u1), ig) - fa_encode_powf(float_of(u0), ig));
+	}
+	for (;;) {
+		nb = 0;
+		for (oct = 0; oct < FA_ENC_OCTAVES; oct++) {
+			int s = 23;
+			while (s > 0 && (1u << (23 - s)) < 2 * crossings[oct])
+				s--;
+			s += extra;
+			en->shift[oct] = (uint8_t)(s > 23 ? 23 : s);
+			en->first[oct] = nb;
+			nb += (1u << (23 - en->shift[oct])) ;
+		}
+		if (nb <= (1u << 18))
+			break;
+		extra++;
+	}
+	ns = FA_ENC_ONE + 2;
+	en->bytes = (size_t)ns * sizeof(float) + (size_t)nb * sizeof(uint16_t);
+	en->mem = fa_alloc(cfg, en->bytes);
+	if (!en->mem)
+		return FLIPAA_ERROR_NOMEM;
+	en->up = (float *)en->mem;
+	en->start = (uint16_t *)(void *)(en->up + ns);
+	en->up[0] = 0.0f;
+	for (k = 1; k <= FA_ENC_ONE; k++)
+		en->up[k] = float_of(threshold_bits(k, ig));
+	en->up[FA_ENC_ONE + 1] = 2.0f;
+	/* each bucket's first float: the number of thresholds at or below it */
+	k = 0;
+	for (oct = 0; oct < FA_ENC_OCTAVES; oct++) {
+		uint32_t b, n = 1u << (23 - en->shift[oct]);
+		for (b = 0; b < n; b++) {
+			float c = float_of((oct << 23) | (b << en->shift[oct]));
+			while (k < FA_ENC_ONE && en->up[k + 1] <= c)
+				k++;
+			en->start[en->first[oct] + b] = (uint16_t)k;
+		}
+	}
+	return FLIPAA_OK;
+}
+
+void fa_encoder_free(const flipaa_config *cfg, fa_encoder *en)
+{
+	fa_free(cfg, en->mem);
+	en->mem = NULL;
+}
+
+void fa_expand_sample(const flipaa_frame *fr, fa_sample *s, const fa_stored *st)
+{
+	memcpy(s->c, st->c, sizeof s->c);
+	s->bad = (uint8_t)fa_stored_bad(st);
+	if (s->bad)
+		s->e[0] = s->e[1] = s->e[2] = s->e[3] = 0;
+	else
+		fa_encode_stored(fr, st, s->e);
 }
 
 void fa_fill_sample(const flipaa_frame *fr, fa_sample *s, const fa_packet *p, int l)
 {
-	float r = p->r[l], g = p->g[l], b = p->b[l], f = p->f[l], t = p->t[l];
-	s->c[0] = r; s->c[1] = g; s->c[2] = b; s->c[3] = f; s->c[4] = t;
-	s->bad = !(isfinite(r) && isfinite(g) && isfinite(b) && isfinite(f) && isfinite(t));
-	if (s->bad) {
-		s->e[0] = s->e[1] = s->e[2] = s->e[3] = 0;
-		return;
-	}
-	s->e[0] = encode_channel(r, fr->inv_gamma);
-	s->e[1] = encode_channel(g, fr->inv_gamma);
-	s->e[2] = encode_channel(b, fr->inv_gamma);
-	s->e[3] = fr->cfg.use_transmit ? encode_linear(t) : 0;
+	fa_stored st;
+	st.c[0] = p->r[l]; st.c[1] = p->g[l]; st.c[2] = p->b[l]; st.c[3] = p->f[l]; st.c[4] = p->t[l];
+	fa_expand_sample(fr, s, &st);
 }
 
 flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_rect *own,
@@ -146,10 +253,11 @@ flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_
 				if (fa_trace_packet(tr, &p, FLIPAA_RAYS_PRIMARY))
 					return FLIPAA_ERROR_ABORTED;
 				for (l = 0; l < 4; l++) {
+					fa_stored *s = &st->s[idx[l]];
 					if (!p.valid[l])
 						continue;
-					fa_fill_sample(fr, &st->s[idx[l]], &p, l);
-					if (st->s[idx[l]].bad)
+					s->c[0] = p.r[l]; s->c[1] = p.g[l]; s->c[2] = p.b[l]; s->c[3] = p.f[l]; s->c[4] = p.t[l];
+					if (fa_stored_bad(s))
 						tr->stats->nonfinite_samples++;
 				}
 			}
