@@ -183,17 +183,17 @@ static inline int fa_primary_pairs(flipaa_primary primary)
  * whose enc is at least k, found with powf itself, so enc(c) is the number
  * of up[] at or below c (enc is monotone in c; test_encode checks every
  * float against powf).  An index by the float's exponent and top mantissa
- * bits starts the count within a step or two of it. */
+ * bits starts the count one step short of it at most (one_step). */
 #define FA_ENC_OCTAVES 127   /* exponent fields 0 (subnormal) .. 126 below 1 */
 typedef struct fa_encoder {
 	float inv_gamma;
 	int linear;                    /* inv_gamma == 1: no table */
+	int one_step;                  /* no bucket holds two thresholds */
 	float *up;                     /* [FA_ENC_ONE + 2]: up[FA_ENC_ONE + 1] = 2 stops the count */
 	uint16_t *start;               /* enc of each bucket's first float */
 	uint32_t first[FA_ENC_OCTAVES];/* each exponent's first bucket */
 	uint8_t shift[FA_ENC_OCTAVES]; /* mantissa bits dropped for its bucket */
-	void *mem;                     /* the one allocation of up and start */
-	size_t bytes;
+	size_t bytes;                  /* of up and start */
 } fa_encoder;
 
 flipaa_status fa_encoder_init(const flipaa_config *cfg, fa_encoder *en);
@@ -212,6 +212,8 @@ static inline uint16_t fa_encode(const fa_encoder *en, float c)
 		return (uint16_t)(c * (float)FA_ENC_ONE + 0.5f);
 	v.f = c;
 	e = en->start[en->first[v.u >> 23] + ((v.u & 0x7fffffu) >> en->shift[v.u >> 23])];
+	if (en->one_step)
+		return (uint16_t)(e + (c >= en->up[e + 1]));
 	while (c >= en->up[e + 1])
 		e++;
 	return (uint16_t)e;

@@ -112,45 +112,54 @@ flipaa_status fa_encoder_init(const flipaa_config *cfg, fa_encoder *en)
 {
 	const float ig = (float)(1.0 / cfg->gamma);
 	uint32_t k, oct, nb, ns;
-	uint32_t crossings[FA_ENC_OCTAVES];
+	uint32_t gap[FA_ENC_OCTAVES];
 	int extra = 0;
 	memset(en, 0, sizeof *en);
 	en->inv_gamma = ig;
 	en->linear = ig == 1.0f;
 	if (en->linear)
 		return FLIPAA_OK;
-	/* per exponent, enough buckets for about one encoded step each; a
-	 * budget of 2^18 buckets coarsens all of them alike (large 1/gamma) */
-	for (oct = 0; oct < FA_ENC_OCTAVES; oct++) {
-		uint32_t u0 = oct == 0 ? 1u : oct << 23, u1 = (oct << 23) | 0x7fffffu;
-		crossings[oct] = (uint32_t)(fa_encode_powf(float_of(u1), ig) - fa_encode_powf(float_of(u0), ig));
-	}
-	for (;;) {
-		nb = 0;
-		for (oct = 0; oct < FA_ENC_OCTAVES; oct++) {
-			int s = 23;
-			while (s > 0 && (1u << (23 - s)) < 2 * crossings[oct])
-				s--;
-			s += extra;
-			en->shift[oct] = (uint8_t)(s > 23 ? 23 : s);
-			en->first[oct] = nb;
-			nb += (1u << (23 - en->shift[oct])) ;
-		}
-		if (nb <= (1u << 18))
-			break;
-		extra++;
-	}
 	ns = FA_ENC_ONE + 2;
-	en->bytes = (size_t)ns * sizeof(float) + (size_t)nb * sizeof(uint16_t);
-	en->mem = fa_alloc(cfg, en->bytes);
-	if (!en->mem)
+	en->up = (float *)fa_alloc(cfg, (size_t)ns * sizeof(float));
+	if (!en->up)
 		return FLIPAA_ERROR_NOMEM;
-	en->up = (float *)en->mem;
-	en->start = (uint16_t *)(void *)(en->up + ns);
 	en->up[0] = 0.0f;
 	for (k = 1; k <= FA_ENC_ONE; k++)
 		en->up[k] = float_of(threshold_bits(k, ig));
 	en->up[FA_ENC_ONE + 1] = 2.0f;
+	/* per exponent, buckets no wider than the closest two thresholds in it,
+	 * so a bucket holds one at most and fa_encode takes one step; past a
+	 * budget of 2^18 buckets (a large 1/gamma) all are coarsened alike and
+	 * fa_encode counts */
+	memset(gap, 0xff, sizeof gap);
+	for (k = 1; k < FA_ENC_ONE; k++) {
+		uint32_t a = bits_of(en->up[k]), b = bits_of(en->up[k + 1]);
+		if (b < 0x3f800000u && a >> 23 == b >> 23 && b - a < gap[a >> 23])
+			gap[a >> 23] = b - a;
+	}
+	for (;;) {
+		nb = 0;
+		for (oct = 0; oct < FA_ENC_OCTAVES; oct++) {
+			int s = 0;
+			while (s < 23 && (2u << s) <= gap[oct])
+				s++;
+			s -= extra;
+			en->shift[oct] = (uint8_t)(s > 23 ? 23 : s);
+			en->first[oct] = nb;
+			nb += 1u << (23 - en->shift[oct]);
+		}
+		if (nb <= (1u << 18))
+			break;
+		extra--;
+	}
+	en->one_step = extra == 0;
+	en->start = (uint16_t *)fa_alloc(cfg, (size_t)nb * sizeof(uint16_t));
+	if (!en->start) {
+		fa_free(cfg, en->up);
+		en->up = NULL;
+		return FLIPAA_ERROR_NOMEM;
+	}
+	en->bytes = (size_t)ns * sizeof(float) + (size_t)nb * sizeof(uint16_t);
 	/* each bucket's first float: the number of thresholds at or below it */
 	k = 0;
 	for (oct = 0; oct < FA_ENC_OCTAVES; oct++) {
@@ -167,8 +176,10 @@ flipaa_status fa_encoder_init(const flipaa_config *cfg, fa_encoder *en)
 
 void fa_encoder_free(const flipaa_config *cfg, fa_encoder *en)
 {
-	fa_free(cfg, en->mem);
-	en->mem = NULL;
+	fa_free(cfg, en->up);
+	fa_free(cfg, en->start);
+	en->up = NULL;
+	en->start = NULL;
 }
 
 void fa_expand_sample(const flipaa_frame *fr, fa_sample *s, const fa_stored *st)
