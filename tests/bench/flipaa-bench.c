@@ -13,9 +13,10 @@
  * and escalate, so the per-sample cost of refinement shows):
  *
  *   schedule         flipaa_presample over every tile (packets + encoding)
- *   gradient         flipaa_frame_finish_presample (gradients, threshold)
- *   decide+resolve   flipaa_render_tile over every tile (gradients again,
- *                    decisions, refinement packets, box resolve)
+ *   gradient         flipaa_frame_finish_presample (encoding, gradients,
+ *                    threshold, the window's decisions)
+ *   decide+resolve   flipaa_render_tile over every tile (gathering,
+ *                    refinement packets, box resolve)
  *
  * Each figure is the median of N runs, in Mpixel/s of thread CPU time (the
  * machine may be shared; CPU time is steadier than wall time).  The kernels alone
