@@ -3,7 +3,7 @@
 # flipaa patch series, linked statically against libflipaa.
 #
 # Usage: build-povray.sh --srcdir TOP_SRCDIR --builddir TOP_BUILDDIR
-#                        [--sanitize address|thread]
+#                        [--sanitize address|thread | --profile]
 #        build-povray.sh --list-patches
 #        build-povray.sh --fetch-only   (steps 1 and 2; prints the .dsc)
 #
@@ -16,6 +16,11 @@
 # (address) or ThreadSanitizer (thread), in build/povray-asan or
 # build/povray-tsan beside the normal build, which it leaves alone.  It does
 # not match Debian's binary pixel for pixel (other optimisation).
+#
+# --profile builds a third POV-Ray for perf, in build/povray-prof: the
+# normal -O2 build (the same images) with -g and unstripped, linked against
+# the same libflipaa, so `perf report` names POV-Ray's and libflipaa's
+# functions (HACKING, "Kernel speed"; make povray-prof).
 #
 # Steps (each one skipped when its result is already there):
 #   1. install missing build dependencies with apt-get (only when root);
@@ -47,6 +52,7 @@ set -eu
 srcdir=
 builddir=
 sanitize=
+profile=no
 list_patches=no
 fetch_only=no
 while [ $# -gt 0 ]; do
@@ -54,9 +60,10 @@ while [ $# -gt 0 ]; do
 		--srcdir) srcdir=$2; shift 2 ;;
 		--builddir) builddir=$2; shift 2 ;;
 		--sanitize) sanitize=$2; shift 2 ;;
+		--profile) profile=yes; shift ;;
 		--list-patches) list_patches=yes; shift ;;
 		--fetch-only) fetch_only=yes; shift ;;
-		-h|--help) sed -n '2,43p' "$0"; exit 0 ;;
+		-h|--help) sed -n '2,48p' "$0"; exit 0 ;;
 		*) echo "build-povray.sh: unknown argument '$1'" >&2; exit 2 ;;
 	esac
 done
@@ -111,6 +118,13 @@ case "$sanitize" in
 		;;
 	*) echo "build-povray.sh: --sanitize takes address or thread, not '$sanitize'" >&2; exit 2 ;;
 esac
+if [ "$profile" = yes ]; then
+	[ -z "$sanitize" ] || { echo "build-povray.sh: --profile and --sanitize are separate builds" >&2; exit 2; }
+	out=$builddir/build/povray-prof
+	configure_cxxflags="-O2 -g"
+	configure_args="$configure_args --disable-strip"
+	compiled_by="$compiled_by, profiling build"
+fi
 if [ -n "$sanitize" ]; then
 	# -O0: the quickest to compile; the tests only render small images
 	configure_cxxflags="-O0 -g $san_flags"
