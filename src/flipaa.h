@@ -89,13 +89,16 @@
  * ---------------------------------------------------------------------------
  * Memory
  * ---------------------------------------------------------------------------
- * Frame mode keeps one record per unique primary sample of the window:
- * 5 floats of colour, 4 uint16 of encoded colour and one flag byte, padded
- * to FLIPAA_SAMPLE_BYTES (32) bytes:
- *      FLIPTRI   1.25 samples/pixel -> 40 bytes per pixel
- *      FLIPQUAD  2.00 samples/pixel -> 64 bytes per pixel
+ * Frame mode keeps one record per unique primary sample of the window,
+ * its 5 floats of colour (FLIPAA_SAMPLE_BYTES, 20 bytes), and one byte per
+ * pixel of the window (its gradient's bucket after the presample pass, its
+ * decision after flipaa_frame_finish_presample, so tile calls decide
+ * nothing again):
+ *      FLIPTRI   1.25 samples/pixel -> 26 bytes per pixel
+ *      FLIPQUAD  2.00 samples/pixel -> 41 bytes per pixel
  * (plus one line of samples along the window's right and bottom edge).
- * Decisions are not stored: each tile call recomputes those it needs.
+ * Every frame with a gamma other than 1 also keeps its encoding table
+ * (under 1 MB, every mode).
  * flipaa_frame_bytes() returns the exact figure.  Every tile call also
  * allocates per-call scratch of about 22 bytes per pixel of the tile (the
  * staged output among it) plus about 150 bytes per column, freed before it
