@@ -196,22 +196,35 @@ typedef struct fa_encoder {
 	size_t bytes;                  /* of up and start */
 } fa_encoder;
 
+/* a float's bits and back */
+static inline uint32_t fa_bits_of(float f)
+{
+	union { float f; uint32_t u; } v;
+	v.f = f;
+	return v.u;
+}
+static inline float fa_float_of(uint32_t u)
+{
+	union { float f; uint32_t u; } v;
+	v.u = u;
+	return v.f;
+}
+
 flipaa_status fa_encoder_init(const flipaa_config *cfg, fa_encoder *en);
 void fa_encoder_free(const flipaa_config *cfg, fa_encoder *en);
 /* The encoding by powf, the specification the table follows. */
 uint16_t fa_encode_powf(float c, float inv_gamma);
 static inline uint16_t fa_encode(const fa_encoder *en, float c)
 {
-	union { float f; uint32_t u; } v;
-	uint32_t e;
+	uint32_t u, e;
 	if (!(c > 0.0f))
 		return 0;
 	if (c >= 1.0f)
 		return (uint16_t)FA_ENC_ONE;
 	if (en->linear)
 		return (uint16_t)(c * (float)FA_ENC_ONE + 0.5f);
-	v.f = c;
-	e = en->start[en->first[v.u >> 23] + ((v.u & 0x7fffffu) >> en->shift[v.u >> 23])];
+	u = fa_bits_of(c);
+	e = en->start[en->first[u >> 23] + ((u & 0x7fffffu) >> en->shift[u >> 23])];
 	if (en->one_step)
 		return (uint16_t)(e + (c >= en->up[e + 1]));
 	while (c >= en->up[e + 1])

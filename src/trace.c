@@ -58,20 +58,6 @@ uint16_t fa_encode_powf(float c, float inv_gamma)
 	return (uint16_t)(e * (float)FA_ENC_ONE + 0.5f);
 }
 
-static float float_of(uint32_t u)
-{
-	union { float f; uint32_t u; } v;
-	v.u = u;
-	return v.f;
-}
-
-static uint32_t bits_of(float f)
-{
-	union { float f; uint32_t u; } v;
-	v.f = f;
-	return v.u;
-}
-
 /* The smallest float in (0, 1) whose encoding is at least k (1.0 if none):
  * from a guess in double precision, walked to the exact boundary (a few
  * floats), by bisection if the guess is far off. */
@@ -79,14 +65,14 @@ static uint32_t threshold_bits(uint32_t k, float ig)
 {
 	const uint32_t one = 0x3f800000u;
 	double g = pow(((double)k - 0.5) / FA_ENC_ONE, 1.0 / (double)ig);
-	uint32_t u = g >= 1.0 ? one - 1 : (g <= 0.0 ? 1u : bits_of((float)g)), lo, hi;
+	uint32_t u = g >= 1.0 ? one - 1 : (g <= 0.0 ? 1u : fa_bits_of((float)g)), lo, hi;
 	int steps;
 	if (u < 1) u = 1;
 	if (u >= one) u = one - 1;
 	for (steps = 0; steps < 64; steps++) {
 		/* invariant sought: enc(u) >= k and enc(u - 1) < k */
-		if (fa_encode_powf(float_of(u), ig) >= k) {
-			if (u == 1 || fa_encode_powf(float_of(u - 1), ig) < k)
+		if (fa_encode_powf(fa_float_of(u), ig) >= k) {
+			if (u == 1 || fa_encode_powf(fa_float_of(u - 1), ig) < k)
 				return u;
 			u--;
 		} else {
@@ -100,7 +86,7 @@ static uint32_t threshold_bits(uint32_t k, float ig)
 	hi = one;
 	while (hi - lo > 1) {
 		uint32_t mid = lo + (hi - lo) / 2;
-		if (fa_encode_powf(float_of(mid), ig) >= k)
+		if (fa_encode_powf(fa_float_of(mid), ig) >= k)
 			hi = mid;
 		else
 			lo = mid;
@@ -125,7 +111,7 @@ flipaa_status fa_encoder_init(const flipaa_config *cfg, fa_encoder *en)
 		return FLIPAA_ERROR_NOMEM;
 	en->up[0] = 0.0f;
 	for (k = 1; k <= FA_ENC_ONE; k++)
-		en->up[k] = float_of(threshold_bits(k, ig));
+		en->up[k] = fa_float_of(threshold_bits(k, ig));
 	en->up[FA_ENC_ONE + 1] = 2.0f;
 	/* per exponent, buckets no wider than the closest two thresholds in it,
 	 * so a bucket holds one at most and fa_encode takes one step; past a
@@ -133,7 +119,7 @@ flipaa_status fa_encoder_init(const flipaa_config *cfg, fa_encoder *en)
 	 * fa_encode counts */
 	memset(gap, 0xff, sizeof gap);
 	for (k = 1; k < FA_ENC_ONE; k++) {
-		uint32_t a = bits_of(en->up[k]), b = bits_of(en->up[k + 1]);
+		uint32_t a = fa_bits_of(en->up[k]), b = fa_bits_of(en->up[k + 1]);
 		if (b < 0x3f800000u && a >> 23 == b >> 23 && b - a < gap[a >> 23])
 			gap[a >> 23] = b - a;
 	}
@@ -165,7 +151,7 @@ flipaa_status fa_encoder_init(const flipaa_config *cfg, fa_encoder *en)
 	for (oct = 0; oct < FA_ENC_OCTAVES; oct++) {
 		uint32_t b, n = 1u << (23 - en->shift[oct]);
 		for (b = 0; b < n; b++) {
-			float c = float_of((oct << 23) | (b << en->shift[oct]));
+			float c = fa_float_of((oct << 23) | (b << en->shift[oct]));
 			while (k < FA_ENC_ONE && en->up[k + 1] <= c)
 				k++;
 			en->start[en->first[oct] + b] = (uint16_t)k;

@@ -15,20 +15,6 @@
 #include "testutil.h"
 #include "flipaa_impl.h"
 
-static float float_of(uint32_t u)
-{
-	union { float f; uint32_t u; } v;
-	v.u = u;
-	return v.f;
-}
-
-static uint32_t bits_of(float f)
-{
-	union { float f; uint32_t u; } v;
-	v.f = f;
-	return v.u;
-}
-
 static uint64_t mismatches;
 
 static void check_float(const fa_encoder *en, float c)
@@ -52,14 +38,14 @@ static void check_gamma(double gamma, int exhaustive)
 	CHECK_STATUS(fa_encoder_init(&cfg, &en), FLIPAA_OK);
 	if (!en.linear) {
 		for (k = 1; k <= FA_ENC_ONE; k++) {
-			uint32_t t = bits_of(en.up[k]), lo = t > 65 ? t - 64 : 1, hi = t + 64 < 0x3f800000u ? t + 64 : 0x3f7fffffu;
+			uint32_t t = fa_bits_of(en.up[k]), lo = t > 65 ? t - 64 : 1, hi = t + 64 < 0x3f800000u ? t + 64 : 0x3f7fffffu;
 			CHECK(en.up[k] >= en.up[k - 1]);
 			for (u = lo; u <= hi; u++)
-				check_float(&en, float_of(u));
+				check_float(&en, fa_float_of(u));
 		}
 	}
 	for (u = 1; u < 0x3f800000u; u += exhaustive ? 1 : 61)
-		check_float(&en, float_of(u));
+		check_float(&en, fa_float_of(u));
 	for (i = 0; i < sizeof specials / sizeof specials[0]; i++)
 		check_float(&en, specials[i]);
 	check_float(&en, NAN);
