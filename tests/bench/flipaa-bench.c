@@ -155,13 +155,13 @@ static void kernel_only(const kernel_set *ks, int k, int runs, double *grad_mps,
 	uint16_t *e = (uint16_t *)malloc(16 * N * sizeof *e);
 	uint32_t *gmax = (uint32_t *)malloc(N * sizeof *gmax), *gsum = (uint32_t *)malloc(N * sizeof *gsum);
 	float *c = (float *)malloc(20 * N * sizeof *c), *rsum = (float *)malloc(6 * N * sizeof *rsum);
-	float *out = (float *)malloc(5 * N * sizeof *out);
+	float *out = (float *)malloc(5 * N * sizeof *out), *pw = (float *)malloc(N * sizeof *pw);
 	double tg[32], tr[32];
 	int i, r, rep;
 	fa_grad_job gj;
 	fa_resolve_job rj;
 	uint32_t seed = 12345;
-	if (!e || !gmax || !gsum || !c || !rsum || !out) {
+	if (!e || !gmax || !gsum || !c || !rsum || !out || !pw) {
 		fprintf(stderr, "out of memory\n");
 		exit(99);
 	}
@@ -173,10 +173,12 @@ static void kernel_only(const kernel_set *ks, int k, int runs, double *grad_mps,
 		c[i] = (float)(i % 97) / 97.0f;
 	for (i = 0; i < 5 * N; i++)
 		rsum[i] = (i % 5 == 0) ? 1.5f : 0.0f;
-	for (i = 0; i < N; i++)
+	for (i = 0; i < N; i++) {
 		rsum[5 * N + i] = (float)(k + (i % 3 == 0 ? 4 : 0));
+		pw[i] = i % 3 == 0 ? 0.5f : 1.0f;
+	}
 	gj.n = N; gj.k = k; gj.stride = N; gj.e = e; gj.gmax = gmax; gj.gsum = gsum;
-	rj.n = N; rj.k = k; rj.stride = N; rj.c = c; rj.rsum = rsum; rj.count = rsum + 5 * N; rj.out = out;
+	rj.n = N; rj.k = k; rj.stride = N; rj.c = c; rj.rsum = rsum; rj.count = rsum + 5 * N; rj.pw = pw; rj.out = out;
 	rj.out_pixel_stride = 5;
 	if (runs > 32)
 		runs = 32;
@@ -196,7 +198,7 @@ static void kernel_only(const kernel_set *ks, int k, int runs, double *grad_mps,
 	}
 	*grad_mps = (double)N * REPS / median(tg, runs) / 1e6;
 	*res_mps = (double)N * REPS / median(tr, runs) / 1e6;
-	free(e); free(gmax); free(gsum); free(c); free(rsum); free(out);
+	free(e); free(gmax); free(gsum); free(c); free(rsum); free(out); free(pw);
 }
 
 static int cpu_ok(flipaa_isa isa)
