@@ -106,8 +106,11 @@ void fa_decide_frame(flipaa_frame *fr)
 				d[p] = (b == FA_BUCKET_BAD || b > tb) ? FA_DECIDE_SELF : 0;
 		}
 	}
-	if (fr->cfg.flags & FLIPAA_FLAG_BLOCK2X2)
+	if (fr->cfg.flags & FLIPAA_FLAG_BLOCK2X2) {
 		decide_blocks(win, fr->decision);
+		if (fr->cfg.flags & FLIPAA_FLAG_NOISE)
+			fa_noise_blocks(fr, &fr->store, win, fr->decision);
+	}
 }
 
 void fa_decide(const flipaa_frame *fr, const fa_store *st, const flipaa_rect *decide,
