@@ -254,4 +254,6 @@ void flipaa_stats_add(flipaa_stats *sum, const flipaa_stats *add)
 	sum->pixels_refined += add->pixels_refined;
 	sum->pixels_escalated += add->pixels_escalated;
 	sum->nonfinite_samples += add->nonfinite_samples;
+	sum->pixels_object_edge += add->pixels_object_edge;
+	sum->pixels_texture_quiet += add->pixels_texture_quiet;
 }

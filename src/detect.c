@@ -34,6 +34,8 @@ void fa_row_gradients(const flipaa_frame *fr, const fa_store *st, int x0, int j,
 	job.gmax = rb->gmax;
 	job.gsum = rb->gsum;
 	fr->k->gradients(&job);
+	if (rb->sig)
+		fa_row_signals(fr, st, x0, j, rb);
 }
 
 /* 16 buckets per octave: gradients below 16 are their own bucket, then
@@ -124,8 +126,14 @@ void fa_decide(const flipaa_frame *fr, const fa_store *st, const flipaa_rect *de
 		fa_row_gradients(fr, st, decide->x0, j, rb);
 		for (p = 0; p < dw; p++) {
 			int x = decide->x0 + p;
-			sc->decision[(size_t)(j - decide->y0) * dw + p] =
-				(rb->bad[p] || (uint64_t)rb->gmax[p] > fr->refine_above) ? FA_DECIDE_SELF : 0;
+			uint8_t d = (rb->bad[p] || (uint64_t)rb->gmax[p] > fr->refine_above) ? FA_DECIDE_SELF : 0;
+			if (rb->sig) {
+				if ((rb->sig[p] & FA_SIG_OBJECT) && !d)
+					d = FA_DECIDE_SELF | FA_DECIDE_OBJECT;
+				if ((rb->sig[p] & FA_SIG_COLOUR) && !(d & FA_DECIDE_SELF))
+					d |= FA_DECIDE_QUIET;
+			}
+			sc->decision[(size_t)(j - decide->y0) * dw + p] = d;
 			if (mean_of && !rb->bad[p] && x >= mean_of->x0 && x < mean_of->x1 &&
 			    j >= mean_of->y0 && j < mean_of->y1) {
 				*gsum += rb->gsum[p];

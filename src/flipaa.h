@@ -99,6 +99,9 @@
  * (plus one line of samples along the window's right and bottom edge).
  * Every frame with a gamma other than 1 also keeps its encoding table
  * (under 1 MB, every mode).
+ * The first-hit signals (FLIPAA_FLAGS_SIGNALS) add FLIPAA_SIGNAL_BYTES (8)
+ * per sample in an array of their own, only when asked for: 10 bytes per
+ * pixel with FLIPTRI, 16 with FLIPQUAD.
  * flipaa_frame_bytes() returns the exact figure.  Every tile call also
  * allocates per-call scratch of about 22 bytes per pixel of the tile (the
  * staged output among it) plus about 150 bytes per column, freed before it
@@ -145,6 +148,8 @@ extern "C" {
 
 /** Bytes of frame store per unique primary sample (see "Memory"). */
 #define FLIPAA_SAMPLE_BYTES 20
+/** Bytes more per sample with a first-hit signal flag (see "Memory"). */
+#define FLIPAA_SIGNAL_BYTES 8
 
 /** Offset `a` of the FLIPQUAD pattern: T = (a,0), R = (1,a), B = (1-a,1),
  *  L = (0,1-a).  1/4 (the public shader's choice) keeps every sample on a
@@ -240,7 +245,27 @@ typedef enum flipaa_threshold_mode {
                                       edge's coverage of it instead of the box
                                       filter (Iourcha et al. 2009); on in fast
                                       and high */
-#define FLIPAA_FLAGS_ALL      0x1du
+#define FLIPAA_FLAG_OBJECT_EDGES 0x20u /* first-hit signal: a pixel two of whose
+                                      primary samples hit different objects
+                                      (or one hits nothing) is refined
+                                      whatever their colours (pbrt-v2's
+                                      adaptive sampler does this with shape
+                                      ids); the callback reports an object id
+                                      per primary ray (flipaa_trace_args) */
+#define FLIPAA_FLAG_TEXTURE_GRADIENT 0x40u /* the paper's texture-aware
+                                      gradient: a pair of primary samples on
+                                      the same object is compared as if both
+                                      had the pair's average texture
+                                      intensity (each colour scaled by
+                                      mean / own pigment intensity), so
+                                      texture variation alone does not
+                                      refine while shadow, highlight and
+                                      reflection boundaries still do; the
+                                      frame mean is taken on these gradients.
+                                      The callback reports an object id and
+                                      the pigment intensity per primary ray */
+#define FLIPAA_FLAGS_SIGNALS  (FLIPAA_FLAG_OBJECT_EDGES | FLIPAA_FLAG_TEXTURE_GRADIENT)
+#define FLIPAA_FLAGS_ALL      0x7du
 
 /** Instruction sets of the kernels; names "auto", "scalar", "sse2",
  *  "sse41" (flipaa_isa_name). */
@@ -357,6 +382,15 @@ typedef struct flipaa_trace_args {
 	unsigned kind;         /* FLIPAA_RAYS_* */
 	int active;            /* number of active lanes, 1..4 */
 	void *user;            /* the pointer given to the tile call */
+	/* First-hit signals, only in primary packets of a frame whose flags ask
+	 * for them (FLIPAA_FLAGS_SIGNALS), else NULL.  The library fills them
+	 * with 0 before the call; a callback that leaves a lane so says "no
+	 * hit" and "no pigment" (that lane's pairs are compared on colour). */
+	uint32_t *object;      /* [4]: nonzero id of the object the ray hits
+	                          first, equal for the same object and different
+	                          for different ones; 0 = the ray hits nothing */
+	float *texture;        /* [4]: FLIPAA_FLAG_TEXTURE_GRADIENT: intensity of
+	                          the pigment at that hit (> 0; 0 = none) */
 } flipaa_trace_args;
 
 /** @return 0 to go on, nonzero to abort the tile call (which then returns
@@ -382,6 +416,12 @@ typedef struct flipaa_stats {
 	uint64_t pixels_refined;    /* pixels that got first-level samples */
 	uint64_t pixels_escalated;  /* pixels that got second-level samples */
 	uint64_t nonfinite_samples; /* samples with a NaN/Inf channel */
+	uint64_t pixels_object_edge;/* FLIPAA_FLAG_OBJECT_EDGES: pixels decided for
+	                               refinement by the object signal alone (their
+	                               colour gradient stays under the threshold) */
+	uint64_t pixels_texture_quiet; /* FLIPAA_FLAG_TEXTURE_GRADIENT: pixels whose
+	                               colour gradient exceeds the threshold but
+	                               whose texture-aware gradient does not */
 } flipaa_stats;
 
 void flipaa_stats_add(flipaa_stats *sum, const flipaa_stats *add);
@@ -480,7 +520,10 @@ uint64_t flipaa_unique_primary_samples(flipaa_primary primary, const flipaa_rect
  * threshold (pattern, transmit, gamma, scale, floor, cap), the
  * caller's tag (its name for scene and frame) and the integers of each
  * window; a check sum ends them.  Errors name the problem in msg (msg_size
- * bytes, may be NULL/0). */
+ * bytes, may be NULL/0).  A frame with FLIPAA_FLAG_TEXTURE_GRADIENT (whose
+ * gradients the files do not describe) cannot use statistics files, nor a
+ * frame with either signal flag samples files (they hold no signals):
+ * those calls return FLIPAA_ERROR_OPTION. */
 #define FLIPAA_STATS_VERSION 1
 #define FLIPAA_STATS_TAG_MAX 255       /* bytes; no control characters */
 #define FLIPAA_STATS_MAX_WINDOWS 4096

@@ -53,10 +53,19 @@ typedef struct fa_class_range {
 } fa_class_range;
 
 /* The primary samples needed by the pixels of one rectangle. */
+/* First-hit signals of one primary sample (FLIPAA_SIGNAL_BYTES bytes), kept
+ * beside the store, only when the frame's flags ask (signals.c). */
+typedef struct fa_aux {
+	uint32_t object;   /* object id, 0 = no hit */
+	float texture;     /* pigment intensity at the hit, <= 0 = none */
+} fa_aux;
+_Static_assert(sizeof(fa_aux) == FLIPAA_SIGNAL_BYTES, "flipaa.h promises this record size");
+
 typedef struct fa_store {
 	fa_class_range cls[FA_CLASSES];
 	size_t count;
 	fa_stored *s;
+	fa_aux *aux;       /* [count], NULL unless FLIPAA_FLAGS_SIGNALS */
 } fa_store;
 
 typedef struct fa_ref {
@@ -277,10 +286,17 @@ void *fa_alloc(const flipaa_config *cfg, size_t size);
 void fa_free(const flipaa_config *cfg, void *p);
 
 /* ---- trace.c: packets to the caller and the samples they bring back ------ */
+/* The four lanes' first-hit signals of a primary packet. */
+typedef struct fa_hit {
+	uint32_t object[4];
+	float texture[4];
+} fa_hit;
+
 typedef struct fa_tracer {
 	flipaa_trace_fn fn;
 	void *user;
 	flipaa_stats *stats;      /* the call's counters */
+	fa_hit *hit;              /* non-NULL: primary packets ask for signals */
 } fa_tracer;
 
 typedef struct fa_packet {
@@ -312,6 +328,7 @@ typedef struct fa_rowbuf {
 	uint8_t *bad;     /* [n] some primary sample is non-finite */
 	uint32_t *gmax;   /* [n] largest pair-wise gradient */
 	uint32_t *gsum;   /* [n] sum of the pair-wise gradients */
+	uint8_t *sig;     /* [n] FA_SIG_* bits, NULL unless FLIPAA_FLAGS_SIGNALS */
 } fa_rowbuf;
 
 /* How much of each buffer a call needs; zero leaves a buffer out. */
@@ -332,6 +349,7 @@ typedef struct fa_scratch {
 	float *count;         /* [resolve] total weight of the pixel's samples */
 	float *prim_weight;   /* [resolve] weight of each primary sample */
 	fa_stored *samples;   /* [samples] */
+	fa_aux *aux;          /* [samples] with FLIPAA_FLAGS_SIGNALS, else NULL */
 	float *out;           /* [tile][5] staged output: written out only when the
 	                         whole tile succeeded, so an aborted call writes nothing */
 	uint8_t *counts;      /* [tile] staged sample counts */
@@ -344,6 +362,10 @@ void fa_scratch_free(const flipaa_config *cfg, fa_scratch *sc);
 /* Decision bits of a pixel. */
 #define FA_DECIDE_SELF  0x1u  /* its own gradient exceeds the threshold (or a sample is bad) */
 #define FA_DECIDE_BLOCK 0x2u  /* FLIPAA_FLAG_BLOCK2X2: some pixel of its aligned 2x2 block has SELF */
+#define FA_DECIDE_REFINE (FA_DECIDE_SELF | FA_DECIDE_BLOCK)
+/* what the first-hit signals did (counted; they never refine by themselves) */
+#define FA_DECIDE_OBJECT 0x4u /* SELF from the object signal alone */
+#define FA_DECIDE_QUIET  0x8u /* the colour gradient exceeds, the texture-aware one does not */
 
 /* Gradients of the pixels (x0 .. x0 + rb->n - 1, j) from store st. */
 void fa_row_gradients(const flipaa_frame *fr, const fa_store *st, int x0, int j, fa_rowbuf *rb);
@@ -385,6 +407,22 @@ typedef struct fa_edge_set {
 /* If the samples fit one straight edge, the pixel's colour from the edge's
  * coverage into out and 1; else 0 (keep the box filter). */
 int fa_edge_resolve(const fa_edge_set *es, float out[5]);
+
+/* ---- signals.c: first-hit signals (FLIPAA_FLAGS_SIGNALS) ---------------- */
+#define FA_SIG_OBJECT 0x1u   /* two of the pixel's primary samples hit different objects */
+#define FA_SIG_COLOUR 0x2u   /* FLIPAA_FLAG_TEXTURE_GRADIENT: the colour gradient
+                                (before the texture-aware one replaced it)
+                                exceeds the frame's threshold */
+static inline int fa_signals_on(const flipaa_config *cfg)
+{
+	return (cfg->flags & FLIPAA_FLAGS_SIGNALS) != 0;
+}
+/* After the kernel filled rb's gradients of the pixels (x0 .., j): set
+ * rb->sig and, with FLIPAA_FLAG_TEXTURE_GRADIENT, replace gmax and gsum by
+ * the texture-aware gradients. */
+void fa_row_signals(const flipaa_frame *fr, const fa_store *st, int x0, int j, fa_rowbuf *rb);
+/* Lane l of a traced primary packet's signals into *a. */
+void fa_fill_aux(fa_aux *a, const fa_hit *hit, int l);
 
 /* ---- refine.c: refinement strategies ------------------------------------ */
 /* A pixel to refine, as the tile gathered it. */

@@ -120,6 +120,17 @@ flipaa_status flipaa_frame_create(const flipaa_config *cfg, int width, int heigh
 		}
 		memset(f->store.s, 0, samples + pixels);
 		f->decision = (uint8_t *)f->store.s + samples;
+		if (fa_signals_on(cfg)) {
+			/* count * sizeof(fa_aux) < count * sizeof(fa_stored): no overflow */
+			f->store.aux = (fa_aux *)fa_alloc(cfg, f->store.count * sizeof(fa_aux));
+			if (!f->store.aux) {
+				fa_free(cfg, f->store.s);
+				fa_encoder_free(cfg, &f->enc);
+				fa_free(cfg, f);
+				return FLIPAA_ERROR_NOMEM;
+			}
+			memset(f->store.aux, 0, f->store.count * sizeof(fa_aux));
+		}
 	} else if (cfg->threshold_mode == FLIPAA_THRESHOLD_FIXED) {
 		set_threshold(f, cfg->threshold_fixed);
 	} else {
@@ -139,6 +150,7 @@ void flipaa_frame_destroy(flipaa_frame *frame)
 	cfg = frame->cfg;
 	fa_free(&cfg, frame->store.s);
 	fa_encoder_free(&cfg, &frame->enc);
+	fa_free(&cfg, frame->store.aux);
 	fa_free(&cfg, frame);
 }
 
@@ -147,7 +159,8 @@ size_t flipaa_frame_bytes(const flipaa_frame *frame)
 	if (!frame)
 		return 0;
 	return sizeof *frame + frame->enc.bytes + (frame->store.s ? frame->store.count * sizeof(fa_stored) +
-	                        (size_t)(frame->win.x1 - frame->win.x0) * (size_t)(frame->win.y1 - frame->win.y0) : 0);
+	                        (size_t)(frame->win.x1 - frame->win.x0) * (size_t)(frame->win.y1 - frame->win.y0) : 0) +
+	       (frame->store.aux ? frame->store.count * sizeof(fa_aux) : 0);
 }
 
 flipaa_isa flipaa_frame_isa(const flipaa_frame *frame)

@@ -494,6 +494,9 @@ flipaa_status flipaa_stats_save(const flipaa_frame *frame, const char *tag, cons
 		return say(msg, msg_size, FLIPAA_ERROR_NULL, "no frame or file name");
 	if (!tag)
 		tag = "";
+	if (frame->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT)
+		return say(msg, msg_size, FLIPAA_ERROR_OPTION,
+		           "presample statistics files do not describe texture-aware gradients");
 	if (frame->cfg.threshold_mode != FLIPAA_THRESHOLD_FRAME || !frame->presample_done)
 		return say(msg, msg_size, FLIPAA_ERROR_STATE,
 		           "presample statistics exist only after the presample pass of the frame threshold mode");
@@ -602,6 +605,9 @@ flipaa_status flipaa_frame_finish_presample_stats(flipaa_frame *frame, const cha
 		return say(msg, msg_size, FLIPAA_ERROR_NULL, "no frame");
 	if (!tag)
 		tag = "";
+	if (frame->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT)
+		return say(msg, msg_size, FLIPAA_ERROR_OPTION,
+		           "presample statistics files do not describe texture-aware gradients");
 	if (frame->cfg.threshold_mode != FLIPAA_THRESHOLD_FRAME || frame->presample_done)
 		return say(msg, msg_size, FLIPAA_ERROR_STATE,
 		           "the threshold from presample statistics replaces the end of the frame mode's presample pass");
@@ -758,6 +764,9 @@ flipaa_status flipaa_samples_save(const flipaa_frame *frame, const char *tag, co
 		return say(msg, msg_size, FLIPAA_ERROR_NULL, "no frame or file name");
 	if (!tag)
 		tag = "";
+	if (fa_signals_on(&frame->cfg))
+		return say(msg, msg_size, FLIPAA_ERROR_OPTION,
+		           "presample samples files hold no first-hit signals (object edges, texture gradient)");
 	if (frame->cfg.threshold_mode != FLIPAA_THRESHOLD_FRAME || !frame->store.s)
 		return say(msg, msg_size, FLIPAA_ERROR_STATE, "presample samples exist only in the frame threshold mode");
 	if (!tag_valid(tag))
@@ -792,6 +801,9 @@ flipaa_status flipaa_samples_load(flipaa_frame *frame, const char *tag, const ch
 		return say(msg, msg_size, FLIPAA_ERROR_NULL, "no frame or file name");
 	if (!tag)
 		tag = "";
+	if (fa_signals_on(&frame->cfg))
+		return say(msg, msg_size, FLIPAA_ERROR_OPTION,
+		           "presample samples files hold no first-hit signals (object edges, texture gradient)");
 	if (frame->cfg.threshold_mode != FLIPAA_THRESHOLD_FRAME || frame->presample_done)
 		return say(msg, msg_size, FLIPAA_ERROR_STATE,
 		           "presample samples replace the presample pass of the frame threshold mode");

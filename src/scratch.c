@@ -14,21 +14,23 @@
 enum {
 	PART_ROW_E, PART_ROW_BAD, PART_ROW_GMAX, PART_ROW_GSUM, PART_DECISION,
 	PART_PRIM_COLOUR, PART_REFINED_SUM, PART_COUNT, PART_PRIM_WEIGHT, PART_SAMPLES,
-	PART_OUT, PART_COUNTS, PARTS
+	PART_OUT, PART_COUNTS, PART_ROW_SIG, PART_AUX, PARTS
 };
 
 flipaa_status fa_scratch_alloc(const flipaa_config *cfg, const fa_scratch_size *size, fa_scratch *sc)
 {
-	/* elements and element size of each part */
+	/* elements and element size of each part; the signals' parts only
+	 * when the frame asks for them */
+	const size_t sig = fa_signals_on(cfg) ? 1 : 0;
 	const size_t count[PARTS] = {
 		16 * size->row, size->row, size->row, size->row, size->decide,
 		20 * size->resolve, 5 * size->resolve, size->resolve, size->resolve, size->samples,
-		5 * size->tile, size->tile
+		5 * size->tile, size->tile, sig * size->row, sig * size->samples
 	};
 	const size_t elem[PARTS] = {
 		sizeof(uint16_t), 1, sizeof(uint32_t), sizeof(uint32_t), 1,
 		sizeof(float), sizeof(float), sizeof(float), sizeof(float), sizeof(fa_stored),
-		sizeof(float), 1
+		sizeof(float), 1, 1, sizeof(fa_aux)
 	};
 	size_t offset[PARTS], total = 0;
 	int q;
@@ -56,6 +58,8 @@ flipaa_status fa_scratch_alloc(const flipaa_config *cfg, const fa_scratch_size *
 	sc->samples = FA_PART(fa_stored *, PART_SAMPLES);
 	sc->out = FA_PART(float *, PART_OUT);
 	sc->counts = FA_PART(uint8_t *, PART_COUNTS);
+	sc->rb.sig = FA_PART(uint8_t *, PART_ROW_SIG);
+	sc->aux = FA_PART(fa_aux *, PART_AUX);
 #undef FA_PART
 	return FLIPAA_OK;
 }

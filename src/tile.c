@@ -95,13 +95,17 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 	fa_resolve_job job;
 	for (p = 0; p < tw; p++) {
 		int x = tile->x0 + p, finite_prims;
-		int refine = drow[p] && fr->refiner;
+		int refine = (drow[p] & FA_DECIDE_REFINE) && fr->refiner;
 		fa_pixel px;
 		fa_sample full[4];
 		fa_refined ref;
 		memset(&ref, 0, sizeof ref);
 		gather_pixel(fr, st, x, j, p, tw, refine, sc, &px, full, &finite_prims);
 		k = px.k;
+		if (drow[p] & FA_DECIDE_OBJECT)
+			tr->stats->pixels_object_edge++;
+		if (drow[p] & FA_DECIDE_QUIET)
+			tr->stats->pixels_texture_quiet++;
 		if (refine) {
 			flipaa_status status;
 			tr->stats->pixels_refined++;
@@ -206,6 +210,7 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 
 	if (pl.one_pass) {
 		own_store.s = sc.samples;
+		own_store.aux = sc.aux;
 		status = fa_trace_store(frame, &own_store, NULL, &tr);
 		if (status != FLIPAA_OK)
 			goto done;

@@ -15,6 +15,7 @@ void fa_tracer_init(fa_tracer *tr, flipaa_trace_fn fn, void *user, flipaa_stats 
 	tr->fn = fn;
 	tr->user = user;
 	tr->stats = stats;
+	tr->hit = NULL;
 }
 
 int fa_trace_packet(const fa_tracer *tr, fa_packet *p, unsigned kind)
@@ -36,6 +37,16 @@ int fa_trace_packet(const fa_tracer *tr, fa_packet *p, unsigned kind)
 	a.kind = kind;
 	a.active = n;
 	a.user = tr->user;
+	a.object = NULL;
+	a.texture = NULL;
+	if (tr->hit && kind == FLIPAA_RAYS_PRIMARY) {
+		for (l = 0; l < 4; l++) {
+			tr->hit->object[l] = 0;
+			tr->hit->texture[l] = 0.0f;
+		}
+		a.object = tr->hit->object;
+		a.texture = tr->hit->texture;
+	}
 	tr->stats->packets++;
 	tr->stats->active_lanes += (uint64_t)n;
 	if (kind == FLIPAA_RAYS_PRIMARY)
@@ -186,9 +197,14 @@ void fa_fill_sample(const flipaa_frame *fr, fa_sample *s, const fa_packet *p, in
 }
 
 flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_rect *own,
-                             const fa_tracer *tr)
+                             const fa_tracer *tr_in)
 {
+	/* with signals the packets also bring back the first hits' signals */
+	fa_tracer trh = *tr_in, *tr = &trh;
+	fa_hit hit;
 	int c;
+	if (st->aux)
+		trh.hit = &hit;
 	for (c = 0; c < FA_CLASSES; c++) {
 		const fa_class_range *cr = &st->cls[c];
 		int l0 = cr->line0, l1 = cr->line0 + cr->nlines - 1;
@@ -254,6 +270,8 @@ flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_
 					if (!p.valid[l])
 						continue;
 					s->c[0] = p.r[l]; s->c[1] = p.g[l]; s->c[2] = p.b[l]; s->c[3] = p.f[l]; s->c[4] = p.t[l];
+					if (st->aux)
+						fa_fill_aux(&st->aux[idx[l]], &hit, l);
 					if (fa_stored_bad(s))
 						tr->stats->nonfinite_samples++;
 				}
