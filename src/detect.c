@@ -50,9 +50,9 @@ uint8_t fa_grad_bucket(uint32_t g)
 	return (uint8_t)(16 * (n - 3) + ((g >> (n - 4)) & 15));
 }
 
-/* The largest pair-wise gradient of one pixel of the frame store (its
- * samples are finite: its bucket is not FA_BUCKET_BAD). */
-static uint64_t pixel_gmax(const flipaa_frame *fr, int i, int j)
+/* The largest pair-wise colour gradient of one pixel of the frame store
+ * (its samples are finite: its bucket is not FA_BUCKET_BAD). */
+static uint64_t colour_gmax(const flipaa_frame *fr, int i, int j)
 {
 	fa_ref refs[4];
 	uint16_t e[4][4];
@@ -66,6 +66,18 @@ static uint64_t pixel_gmax(const flipaa_frame *fr, int i, int j)
 			if (g > gmax)
 				gmax = g;
 		}
+	return gmax;
+}
+
+/* The largest gradient of one pixel of the frame store as the presample
+ * reduction bucketed it: with FLIPAA_FLAG_TEXTURE_GRADIENT the
+ * texture-aware one (fa_row_gradients replaced the kernel's there). */
+static uint64_t pixel_gmax(const flipaa_frame *fr, int i, int j)
+{
+	uint32_t gmax, gsum;
+	if (!(fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT))
+		return colour_gmax(fr, i, j);
+	fa_pixel_signals(fr, &fr->store, i, j, &gmax, &gsum);
 	return gmax;
 }
 
@@ -98,6 +110,7 @@ void fa_decide_frame(flipaa_frame *fr)
 	 * threshold refines no finite pixel (no bucket is above it) */
 	uint32_t above = fr->refine_above > 4u * FA_ENC_ONE ? 4u * FA_ENC_ONE : (uint32_t)fr->refine_above;
 	unsigned tb = fa_grad_bucket(above);
+	int signals = fa_signals_on(&fr->cfg), texture = (fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT) != 0;
 	for (j = win->y0; j < win->y1; j++) {
 		uint8_t *d = fr->decision + (size_t)(j - win->y0) * ww;
 		for (p = 0; p < ww; p++) {
@@ -106,6 +119,14 @@ void fa_decide_frame(flipaa_frame *fr)
 				d[p] = pixel_gmax(fr, win->x0 + p, j) > fr->refine_above ? FA_DECIDE_SELF : 0;
 			else
 				d[p] = (b == FA_BUCKET_BAD || b > tb) ? FA_DECIDE_SELF : 0;
+			if (signals) {
+				/* as fa_decide: the object signal, and whether the
+				 * colour gradient alone would have refined (counted) */
+				uint8_t sig = fa_pixel_signals(fr, &fr->store, win->x0 + p, j, NULL, NULL);
+				if (texture && !d[p] && colour_gmax(fr, win->x0 + p, j) > fr->refine_above)
+					sig |= FA_SIG_COLOUR;
+				d[p] = fa_signals_decide(d[p], sig);
+			}
 		}
 	}
 	if (fr->cfg.flags & FLIPAA_FLAG_BLOCK2X2) {
@@ -127,12 +148,8 @@ void fa_decide(const flipaa_frame *fr, const fa_store *st, const flipaa_rect *de
 		for (p = 0; p < dw; p++) {
 			int x = decide->x0 + p;
 			uint8_t d = (rb->bad[p] || (uint64_t)rb->gmax[p] > fr->refine_above) ? FA_DECIDE_SELF : 0;
-			if (rb->sig) {
-				if ((rb->sig[p] & FA_SIG_OBJECT) && !d)
-					d = FA_DECIDE_SELF | FA_DECIDE_OBJECT;
-				if ((rb->sig[p] & FA_SIG_COLOUR) && !(d & FA_DECIDE_SELF))
-					d |= FA_DECIDE_QUIET;
-			}
+			if (rb->sig)
+				d = fa_signals_decide(d, rb->sig[p]);
 			sc->decision[(size_t)(j - decide->y0) * dw + p] = d;
 			if (mean_of && !rb->bad[p] && x >= mean_of->x0 && x < mean_of->x1 &&
 			    j >= mean_of->y0 && j < mean_of->y1) {

@@ -421,6 +421,16 @@ static inline int fa_signals_on(const flipaa_config *cfg)
  * rb->sig and, with FLIPAA_FLAG_TEXTURE_GRADIENT, replace gmax and gsum by
  * the texture-aware gradients. */
 void fa_row_signals(const flipaa_frame *fr, const fa_store *st, int x0, int j, fa_rowbuf *rb);
+/* Pixel (i, j)'s FA_SIG_OBJECT from store st; if gmax is not NULL and the
+ * frame has FLIPAA_FLAG_TEXTURE_GRADIENT, also its texture-aware largest
+ * gradient and gradient sum into *gmax, *gsum (what the row's detection,
+ * the presample reduction and the frame's decisions all use). */
+uint8_t fa_pixel_signals(const flipaa_frame *fr, const fa_store *st, int i, int j, uint32_t *gmax,
+                         uint32_t *gsum);
+/* A pixel's decision d (FA_DECIDE_SELF or 0, before the 2x2 block OR) with
+ * its FA_SIG_* bits: the object signal refines, the colour one is counted;
+ * the one rule of fa_decide and fa_decide_frame. */
+uint8_t fa_signals_decide(uint8_t d, uint8_t sig);
 /* Lane l of a traced primary packet's signals into *a. */
 void fa_fill_aux(fa_aux *a, const fa_hit *hit, int l);
 

@@ -10,7 +10,12 @@
  * intensity of the pigment at the hit (flipaa_trace_args.object/texture);
  * they are kept in an array beside the frame store (fa_store.aux), so a
  * frame without these flags pays neither bytes nor time.  Detection reads
- * them after the gradient kernel has run on the colours:
+ * them after the gradient kernel has run on the colours, in each place
+ * that decides: per tile (fa_decide, through fa_row_gradients), and in
+ * frame mode the presample reduction (its buckets and mean take the
+ * texture-aware gradients through fa_row_gradients too) and
+ * fa_decide_frame (the threshold bucket's gradient computed again the
+ * same way, the object signal applied by the same rule):
  *
  *   object edges      a pixel two of whose primary samples have different
  *                     ids (or one hits nothing) gets FA_SIG_OBJECT and is
@@ -73,45 +78,60 @@ static uint32_t texture_gradient(const flipaa_frame *fr, const uint16_t *ea, con
  * (a black pigment) and the pair keeps its colour gradient. */
 #define FA_TEXTURE_MIN (1.0f / 1024.0f)
 
-void fa_row_signals(const flipaa_frame *fr, const fa_store *st, int x0, int j, fa_rowbuf *rb)
+uint8_t fa_pixel_signals(const flipaa_frame *fr, const fa_store *st, int i, int j, uint32_t *gmax,
+                         uint32_t *gsum)
 {
 	int objects = (fr->cfg.flags & FLIPAA_FLAG_OBJECT_EDGES) != 0;
+	int texture = gmax && (fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT);
+	fa_ref refs[4];
+	uint16_t e[4][4];
+	const fa_aux *x[4];
+	int k = fa_pixel_refs(fr->cfg.primary, i, j, refs), a, b;
+	uint32_t gm = 0, gs = 0;
+	uint8_t sig = 0;
+	for (a = 0; a < k; a++) {
+		size_t idx = fa_store_index(st, &refs[a]);
+		x[a] = &st->aux[idx];
+		if (!texture)
+			continue;
+		/* encoded as the gradient kernel sees it (0 when non-finite) */
+		if (fa_stored_bad(&st->s[idx]))
+			e[a][0] = e[a][1] = e[a][2] = e[a][3] = 0;
+		else
+			fa_encode_stored(fr, &st->s[idx], e[a]);
+	}
+	for (a = 0; a < k; a++) {
+		for (b = a + 1; b < k; b++) {
+			int same = x[a]->object == x[b]->object;
+			uint32_t g;
+			if (!same && objects)
+				sig |= FA_SIG_OBJECT;
+			if (!texture)
+				continue;
+			if (same && x[a]->object != 0 &&
+			    x[a]->texture >= FA_TEXTURE_MIN && x[b]->texture >= FA_TEXTURE_MIN)
+				g = texture_gradient(fr, e[a], x[a], e[b], x[b]);
+			else
+				g = fa_gradient(e[a], e[b]);
+			gs += g;
+			if (g > gm)
+				gm = g;
+		}
+	}
+	if (texture) {
+		*gmax = gm;
+		*gsum = gs;
+	}
+	return sig;
+}
+
+void fa_row_signals(const flipaa_frame *fr, const fa_store *st, int x0, int j, fa_rowbuf *rb)
+{
 	int texture = (fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT) != 0;
 	int p, n = rb->n;
 	for (p = 0; p < n; p++) {
-		fa_ref refs[4];
-		uint16_t e[4][4];
-		const fa_aux *x[4];
-		int k = fa_pixel_refs(fr->cfg.primary, x0 + p, j, refs), a, b;
-		uint32_t gmax = 0, gsum = 0;
-		uint8_t sig = 0;
-		for (a = 0; a < k; a++) {
-			size_t idx = fa_store_index(st, &refs[a]);
-			/* encoded as the gradient kernel sees it (0 when non-finite) */
-			if (fa_stored_bad(&st->s[idx]))
-				e[a][0] = e[a][1] = e[a][2] = e[a][3] = 0;
-			else
-				fa_encode_stored(fr, &st->s[idx], e[a]);
-			x[a] = &st->aux[idx];
-		}
-		for (a = 0; a < k; a++) {
-			for (b = a + 1; b < k; b++) {
-				int same = x[a]->object == x[b]->object;
-				uint32_t g;
-				if (!same && objects)
-					sig |= FA_SIG_OBJECT;
-				if (!texture)
-					continue;
-				if (same && x[a]->object != 0 &&
-				    x[a]->texture >= FA_TEXTURE_MIN && x[b]->texture >= FA_TEXTURE_MIN)
-					g = texture_gradient(fr, e[a], x[a], e[b], x[b]);
-				else
-					g = fa_gradient(e[a], e[b]);
-				gsum += g;
-				if (g > gmax)
-					gmax = g;
-			}
-		}
+		uint32_t gmax, gsum;
+		uint8_t sig = fa_pixel_signals(fr, st, x0 + p, j, texture ? &gmax : NULL, &gsum);
 		if (texture) {
 			if ((uint64_t)rb->gmax[p] > fr->refine_above)
 				sig |= FA_SIG_COLOUR;
@@ -120,4 +140,13 @@ void fa_row_signals(const flipaa_frame *fr, const fa_store *st, int x0, int j, f
 		}
 		rb->sig[p] = sig;
 	}
+}
+
+uint8_t fa_signals_decide(uint8_t d, uint8_t sig)
+{
+	if ((sig & FA_SIG_OBJECT) && !d)
+		d = FA_DECIDE_SELF | FA_DECIDE_OBJECT;
+	if ((sig & FA_SIG_COLOUR) && !(d & FA_DECIDE_SELF))
+		d |= FA_DECIDE_QUIET;
+	return d;
 }

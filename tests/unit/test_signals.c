@@ -46,10 +46,16 @@ static int same_colour(const flipaa_trace_args *a)
 	return 0;
 }
 
-/* One object with a busy pigment (a checker of 0.6 px cells, 0.2 and 1.0)
- * lit by 0.8, in shadow (light 0.1) below y = 16.4: colour = pigment x
- * light, reported texture intensity = pigment. */
-static int busy_texture(const flipaa_trace_args *a)
+/* A busy pigment (a checker of 0.6 px cells, 0.2 and 1.0): colour =
+ * pigment x light, reported texture intensity = pigment.
+ *   busy_texture  one grey object lit by 0.8, in shadow (light 0.1) below
+ *                 y = 16.4;
+ *   lit_texture   a tinted one under a light that varies smoothly and
+ *                 everywhere, two objects split at x = 23.7: the
+ *                 texture-aware gradients spread over a range of values,
+ *                 so some pixels fall in the frame threshold's own bucket
+ *                 (decided by its gradient computed again). */
+static int textured(const flipaa_trace_args *a, int lit)
 {
 	int l;
 	note_signals(a);
@@ -58,16 +64,34 @@ static int busy_texture(const flipaa_trace_args *a)
 		if (!a->valid[l])
 			continue;
 		p = ((int)floor(a->x[l] / 0.6) + (int)floor(a->y[l] / 0.6)) % 2 ? 1.0 : 0.2;
-		light = a->y[l] < 16.4 ? 0.8 : 0.1;
-		a->r[l] = a->g[l] = a->b[l] = (float)(p * light);
+		if (lit)
+			light = 0.2 + 0.3 * (1.0 + sin(0.05 * a->x[l] * a->y[l] + 0.3 * a->x[l]));
+		else
+			light = a->y[l] < 16.4 ? 0.8 : 0.1;
+		a->r[l] = (float)(p * light);
+		a->g[l] = (float)(p * light * (lit ? 0.8 : 1.0));
+		a->b[l] = (float)(p * light * (lit ? 0.6 : 1.0));
 		a->f[l] = a->t[l] = 0.0f;
 		if (a->object)
-			a->object[l] = 7u;
+			a->object[l] = lit ? (a->x[l] < 23.7 ? 3u : 4u) : 7u;
 		if (a->texture)
 			a->texture[l] = (float)p;
 	}
 	return 0;
 }
+
+static int busy_texture(const flipaa_trace_args *a)
+{
+	return textured(a, 0);
+}
+
+static int lit_texture(const flipaa_trace_args *a)
+{
+	return textured(a, 1);
+}
+
+/* The threshold of the last frame-mode render. */
+static double frame_threshold;
 
 /* Render the whole image in tiles of tw x th, frame or fixed mode. */
 static void render(const flipaa_config *cfg, flipaa_trace_fn fn, int tw, int th,
@@ -86,6 +110,7 @@ static void render(const flipaa_config *cfg, flipaa_trace_fn fn, int tw, int th,
 				CHECK_STATUS(flipaa_presample(fr, &t, fn, NULL, stats), FLIPAA_OK);
 			}
 		CHECK_STATUS(flipaa_frame_finish_presample(fr), FLIPAA_OK);
+		CHECK_STATUS(flipaa_frame_threshold(fr, &frame_threshold), FLIPAA_OK);
 	}
 	for (y = 0; y < H; y += th)
 		for (x = 0; x < W; x += tw) {
@@ -184,6 +209,34 @@ static void texture_gradient(flipaa_threshold_mode mode)
 	CHECK(memcmp(counts, counts2, sizeof counts) == 0);
 }
 
+/* Frame mode decides once from the presample reduction's gradient buckets
+ * (only the threshold's bucket computed again), fixed mode per tile from
+ * the gradients: with the signals both must be what the option means, so
+ * a fixed render at the frame's threshold decides and draws alike. */
+static void frame_as_fixed(unsigned flags)
+{
+	static float img[W * H * 5], img2[W * H * 5];
+	static uint8_t counts[W * H], counts2[W * H];
+	flipaa_config cfg;
+	flipaa_stats fs, xs;
+	config(&cfg, FLIPAA_THRESHOLD_FRAME, flags);
+	render(&cfg, lit_texture, 16, 16, img, counts, &fs);
+	config(&cfg, FLIPAA_THRESHOLD_FIXED, flags);
+	cfg.threshold_fixed = frame_threshold;
+	render(&cfg, lit_texture, 7, 5, img2, counts2, &xs);
+	fprintf(stderr, "flags 0x%x at threshold %.6f: frame refined %llu (object %llu, quiet %llu), "
+	        "fixed %llu (object %llu, quiet %llu)\n", flags, frame_threshold,
+	        (unsigned long long)fs.pixels_refined, (unsigned long long)fs.pixels_object_edge,
+	        (unsigned long long)fs.pixels_texture_quiet, (unsigned long long)xs.pixels_refined,
+	        (unsigned long long)xs.pixels_object_edge, (unsigned long long)xs.pixels_texture_quiet);
+	CHECK(fs.pixels_refined > 0 && fs.pixels_refined < (uint64_t)(W * H));
+	CHECK(fs.pixels_refined == xs.pixels_refined);
+	CHECK(fs.pixels_object_edge == xs.pixels_object_edge);
+	CHECK(fs.pixels_texture_quiet == xs.pixels_texture_quiet);
+	CHECK(memcmp(counts, counts2, sizeof counts) == 0);
+	CHECK(memcmp(img, img2, sizeof img) == 0);
+}
+
 /* Files that cannot carry the signals refuse them. */
 static void handoff_refused(void)
 {
@@ -218,6 +271,9 @@ int main(void)
 	object_edges(FLIPAA_THRESHOLD_FIXED);
 	texture_gradient(FLIPAA_THRESHOLD_FRAME);
 	texture_gradient(FLIPAA_THRESHOLD_FIXED);
+	frame_as_fixed(FLIPAA_FLAG_TEXTURE_GRADIENT);
+	frame_as_fixed(FLIPAA_FLAG_OBJECT_EDGES);
+	frame_as_fixed(FLIPAA_FLAGS_SIGNALS);
 	handoff_refused();
 	TU_DONE();
 }
