@@ -11,7 +11,8 @@
 #   what the options name shows in the
 #   render: method 4 in POV-Ray's options and statistics, the preset (+AP,
 #   Antialias_Preset=) and threshold mode (+AT) in the statistics, the sample
-#   map file (Antialias_Sample_Map=) written.
+#   map file (Antialias_Sample_Map=) written, the first-hit signals (+AO,
+#   +AX and their INI names) counted in the statistics.
 . "${top_srcdir:-$(dirname "$0")/../..}/tests/povray/common.sh"
 
 readme=$top_srcdir/README
@@ -56,6 +57,14 @@ check_render() {
 				_m=${_m#Antialias_Threshold_Mode=}
 				grep -q "^Adaptive AA (Method 4): .*threshold ($_m)" "$_log" ||
 					fail "'$*': statistics do not name threshold mode $_m"
+				;;
+			+AO | Antialias_Object_Edges=on)
+				grep -q "^Signals:  object edges [0-9]" "$_log" ||
+					fail "'$*': statistics do not count the object-edge signal"
+				;;
+			+AX | Antialias_Texture_Gradient=on)
+				grep -q "^Signals:  .*texture-quiet [0-9]" "$_log" ||
+					fail "'$*': statistics do not count the texture-aware gradient"
 				;;
 			Antialias_Sample_Map=*)
 				_want_map=${_o#Antialias_Sample_Map=}
