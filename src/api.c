@@ -204,6 +204,13 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 	return FLIPAA_OK;
 }
 
+/* every flag a bit of its own (their sum is their OR), and all valid */
+_Static_assert(FLIPAA_FLAG_BLOCK2X2 + FLIPAA_FLAG_QUADRANTS + FLIPAA_FLAG_NOISE + FLIPAA_FLAG_EDGE +
+               FLIPAA_FLAG_OBJECT_EDGES + FLIPAA_FLAG_TEXTURE_GRADIENT == FLIPAA_FLAGS_ALL &&
+               (FLIPAA_FLAG_BLOCK2X2 | FLIPAA_FLAG_QUADRANTS | FLIPAA_FLAG_NOISE | FLIPAA_FLAG_EDGE |
+                FLIPAA_FLAG_OBJECT_EDGES | FLIPAA_FLAG_TEXTURE_GRADIENT) == FLIPAA_FLAGS_ALL,
+               "two FLIPAA_FLAG_* share a bit, or FLIPAA_FLAGS_ALL misses one");
+
 flipaa_status flipaa_config_check(const flipaa_config *cfg)
 {
 	if (!cfg)
