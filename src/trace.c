@@ -266,9 +266,11 @@ flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_
 				if (fa_trace_packet(tr, &p, FLIPAA_RAYS_PRIMARY))
 					return FLIPAA_ERROR_ABORTED;
 				for (l = 0; l < 4; l++) {
-					fa_stored *s = &st->s[idx[l]];
+					fa_stored *s;
+					/* idx[l] is set for valid lanes only */
 					if (!p.valid[l])
 						continue;
+					s = &st->s[idx[l]];
 					s->c[0] = p.r[l]; s->c[1] = p.g[l]; s->c[2] = p.b[l]; s->c[3] = p.f[l]; s->c[4] = p.t[l];
 					if (st->aux)
 						fa_fill_aux(&st->aux[idx[l]], &hit, l);
