@@ -7,26 +7,82 @@
  */
 #include "flipaa_impl.h"
 
+#include <stdint.h>
+#include <string.h>
+
+/* Slot s of this row reads the samples slot t of the row before read (an H
+ * line shared by two rows, a FLIPTRI centre line): returns t, whose
+ * encodings are in rb already, or -1. */
+static int kept_slot(const fa_rowbuf *rb, const fa_store *st, int x0, int k, int s)
+{
+	int t, n = rb->n;
+	if (rb->prev_k != k || rb->prev_st != st || rb->prev_x0 != x0 || rb->prev_n != n)
+		return -1;
+	for (t = 0; t < k; t++)
+		if (!memcmp(rb->idx + (size_t)s * n, rb->idx_prev + (size_t)t * n, (size_t)n * sizeof(size_t)))
+			return t;
+	return -1;
+}
+
+/* Encode one slot's samples; neighbours that share a sample (runs of one
+ * index) take its encoding once. */
+static void encode_slot(const flipaa_frame *fr, const fa_store *st, const size_t *idx, int n, uint16_t *e,
+                        uint8_t *sbad)
+{
+	size_t last = SIZE_MAX;
+	uint16_t v[4] = { 0, 0, 0, 0 };
+	uint8_t b = 0;
+	int p, ch;
+	for (p = 0; p < n; p++) {
+		if (idx[p] != last) {
+			const fa_stored *smp = &st->s[idx[p]];
+			last = idx[p];
+			b = (uint8_t)fa_stored_bad(smp);
+			if (b)
+				memset(v, 0, sizeof v);
+			else
+				fa_encode_stored(fr, smp, v);
+		}
+		for (ch = 0; ch < 4; ch++)
+			e[(size_t)ch * n + p] = v[ch];
+		sbad[p] = b;
+	}
+}
+
 void fa_row_gradients(const flipaa_frame *fr, const fa_store *st, int x0, int j, fa_rowbuf *rb)
 {
 	fa_grad_job job;
-	int p, k = 0, s, ch, n = rb->n;
-	for (p = 0; p < n; p++) {
-		fa_ref refs[4];
-		uint8_t bad = 0;
-		k = fa_pixel_refs(fr->cfg.primary, x0 + p, j, refs);
-		for (s = 0; s < k; s++) {
-			const fa_stored *smp = &st->s[fa_store_index(st, &refs[s])];
-			uint16_t e[4] = { 0, 0, 0, 0 };
-			if (fa_stored_bad(smp))
-				bad = 1;
-			else
-				fa_encode_stored(fr, smp, e);
-			for (ch = 0; ch < 4; ch++)
-				rb->e[(s * 4 + ch) * n + p] = e[ch];
+	int p, k, s, n = rb->n, written[4] = { 0, 0, 0, 0 };
+	size_t *swap = rb->idx;
+	rb->idx = rb->idx_prev;
+	rb->idx_prev = swap;
+	k = fa_row_indices(fr->cfg.primary, st, x0, j, n, rb->idx);
+	for (s = 0; s < k; s++) {
+		uint16_t *e = rb->e + (size_t)s * 4 * n;
+		uint8_t *sbad = rb->sbad + (size_t)s * n;
+		int t = kept_slot(rb, st, x0, k, s);
+		if (t == s && !written[s]) {
+			written[s] = 1;   /* already in place */
+			continue;
 		}
+		if (t >= 0 && !written[t]) {
+			memcpy(e, rb->e + (size_t)t * 4 * n, (size_t)4 * n * sizeof *e);
+			memcpy(sbad, rb->sbad + (size_t)t * n, (size_t)n);
+		} else {
+			encode_slot(fr, st, rb->idx + (size_t)s * n, n, e, sbad);
+		}
+		written[s] = 1;
+	}
+	for (p = 0; p < n; p++) {
+		uint8_t bad = 0;
+		for (s = 0; s < k; s++)
+			bad |= rb->sbad[(size_t)s * n + p];
 		rb->bad[p] = bad;
 	}
+	rb->prev_st = st;
+	rb->prev_x0 = x0;
+	rb->prev_n = n;
+	rb->prev_k = k;
 	job.n = n;
 	job.k = k;
 	job.stride = n;

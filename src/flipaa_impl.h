@@ -50,6 +50,10 @@ typedef struct fa_class_range {
 	int line0, nlines;   /* lines line0 .. line0 + nlines - 1 */
 	int pos0, npos;      /* positions pos0 .. pos0 + npos - 1 */
 	size_t base;         /* index of (line0, pos0) in the store */
+	/* index steps of one line and one position: every class is kept in
+	 * image rows (a V line is an image column, so V steps by line 1), so
+	 * the samples of a row of pixels are next to each other in memory */
+	size_t line_step, pos_step;
 } fa_class_range;
 
 /* The primary samples needed by the pixels of one rectangle. */
@@ -73,14 +77,36 @@ typedef struct fa_ref {
 } fa_ref;
 
 /* ---- patterns.c ---------------------------------------------------------- */
-int fa_pixel_refs(flipaa_primary primary, int i, int j, fa_ref refs[4]);
+/* The primary samples of pixel (i, j), the pattern's one definition of
+ * which samples a pixel has (patterns.c draws them); inline because every
+ * stage walks it per pixel.  Returns k, 3 (FLIPTRI) or 4 (FLIPQUAD). */
+static inline int fa_pixel_refs(flipaa_primary primary, int i, int j, fa_ref refs[4])
+{
+	if (primary == FLIPAA_PRIMARY_FLIPTRI) {
+		refs[0].cls = FA_CLASS_H; refs[0].line = (j + 1) >> 1; refs[0].pos = i;
+		refs[1].cls = FA_CLASS_V; refs[1].line = (i + 1) >> 1; refs[1].pos = j;
+		refs[2].cls = FA_CLASS_C; refs[2].line = j >> 1;       refs[2].pos = i >> 1;
+		return 3;
+	}
+	/* FLIPQUAD: top, right, bottom, left edge */
+	refs[0].cls = FA_CLASS_H; refs[0].line = j;     refs[0].pos = i;
+	refs[1].cls = FA_CLASS_V; refs[1].line = i + 1; refs[1].pos = j;
+	refs[2].cls = FA_CLASS_H; refs[2].line = j + 1; refs[2].pos = i;
+	refs[3].cls = FA_CLASS_V; refs[3].line = i;     refs[3].pos = j;
+	return 4;
+}
 void fa_sample_position(flipaa_primary primary, const fa_ref *r, double *x, double *y);
 void fa_store_ranges(flipaa_primary primary, const flipaa_rect *pix, fa_store *st);
 static inline size_t fa_store_index(const fa_store *st, const fa_ref *r)
 {
 	const fa_class_range *c = &st->cls[r->cls];
-	return c->base + (size_t)(r->line - c->line0) * (size_t)c->npos + (size_t)(r->pos - c->pos0);
+	return c->base + (size_t)(r->line - c->line0) * c->line_step + (size_t)(r->pos - c->pos0) * c->pos_step;
 }
+/* The store indices of the primary samples of pixels (x0 .. x0 + n - 1, j):
+ * idx[s * n + p] = fa_store_index(st, slot s of pixel x0 + p).  A row's
+ * stages read the store through it, so they can take a sample's work once
+ * where neighbours share it.  Returns k. */
+int fa_row_indices(flipaa_primary primary, const fa_store *st, int x0, int j, int n, size_t *idx);
 /* The pixel of `win` that owns a sample in frame mode. */
 void fa_sample_owner(flipaa_primary primary, const flipaa_rect *win, const fa_ref *r, int *ox, int *oy);
 /* Refinement points for pixel (i, j), mirrored by parity; stratum is the
@@ -326,6 +352,13 @@ typedef struct fa_rowbuf {
 	int n;
 	uint16_t *e;      /* [4 slots][4 ch][n] encoded primary samples */
 	uint8_t *bad;     /* [n] some primary sample is non-finite */
+	uint8_t *sbad;    /* [4 slots][n] this slot's sample is non-finite */
+	size_t *idx;      /* [4 slots][n] store indices of this row's samples */
+	size_t *idx_prev; /* [4 slots][n] those of the row before (swapped with idx) */
+	/* the row e, sbad and idx_prev hold: a slot whose samples are the
+	 * same in the next row is kept instead of encoded again */
+	const fa_store *prev_st;
+	int prev_x0, prev_n, prev_k;   /* prev_k == 0: nothing kept */
 	uint32_t *gmax;   /* [n] largest pair-wise gradient */
 	uint32_t *gsum;   /* [n] sum of the pair-wise gradients */
 	uint8_t *sig;     /* [n] FA_SIG_* bits, NULL unless FLIPAA_FLAGS_SIGNALS */
@@ -345,6 +378,7 @@ typedef struct fa_scratch {
 	fa_rowbuf rb;         /* [row] */
 	uint8_t *decision;    /* [decide] FA_DECIDE_* bits */
 	float *prim_colour;   /* [4 slots][5 ch][resolve] primary colours */
+	size_t *prim_idx;     /* [4 slots][resolve] their store indices */
 	float *refined_sum;   /* [5 ch][resolve] refinement samples' weighted sums */
 	float *count;         /* [resolve] total weight of the pixel's samples */
 	float *prim_weight;   /* [resolve] weight of each primary sample */

@@ -696,9 +696,9 @@ out:
 /* ---- the samples of a presample pass ------------------------------------ */
 /* A presample-only run keeps its window's primary samples in a file and the
  * render of the same window reads them instead of tracing them again.  The
- * file is the frame store as it is (FLIPAA_SAMPLE_BYTES per sample, colour
- * and encoded colour, native byte order) after a text header naming what
- * the encoded colours and the store's layout depend on:
+ * file is the frame store as it is (FLIPAA_SAMPLE_BYTES per sample: the
+ * linear colour, native byte order) after a text header naming what the
+ * encoded colours and the store's layout depend on:
  *
  *     flipaa-presample-samples 1
  *     image W H
@@ -707,7 +707,8 @@ out:
  *     transmit 0|1
  *     gamma G
  *     tag TEXT
- *     records N 32 little|big
+ *     layout rows                        (every class in image rows)
+ *     records N 20 little|big
  *     <N records>
  *     check HHHHHHHHHHHHHHHH            (FNV-1a 64 of everything before it)
  */
@@ -729,6 +730,7 @@ static int samples_header(const flipaa_frame *fr, const char *tag, fa_text *t)
 	text_printf(t, "transmit %d\n", fr->cfg.use_transmit ? 1 : 0);
 	text_printf(t, "gamma %a\n", fr->cfg.gamma);
 	text_printf(t, "tag %s\n", tag);
+	text_printf(t, "layout rows\n");
 	text_printf(t, "records %zu %d %s\n", fr->store.count, FLIPAA_SAMPLE_BYTES, little_endian() ? "little" : "big");
 	if (t->failed) {
 		free(t->p);

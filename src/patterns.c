@@ -41,19 +41,26 @@ static int clampi(int v, int lo, int hi)
 	return v < lo ? lo : (v > hi ? hi : v);
 }
 
-int fa_pixel_refs(flipaa_primary primary, int i, int j, fa_ref refs[4])
+/* one loop per pattern, so fa_pixel_refs's branch folds away */
+static inline void row_indices(flipaa_primary primary, int k, const fa_store *st, int x0, int j, int n,
+                               size_t *idx)
+{
+	fa_ref refs[4];
+	int p, s;
+	for (p = 0; p < n; p++) {
+		fa_pixel_refs(primary, x0 + p, j, refs);
+		for (s = 0; s < k; s++)
+			idx[(size_t)s * n + p] = fa_store_index(st, &refs[s]);
+	}
+}
+
+int fa_row_indices(flipaa_primary primary, const fa_store *st, int x0, int j, int n, size_t *idx)
 {
 	if (primary == FLIPAA_PRIMARY_FLIPTRI) {
-		refs[0].cls = FA_CLASS_H; refs[0].line = (j + 1) >> 1; refs[0].pos = i;
-		refs[1].cls = FA_CLASS_V; refs[1].line = (i + 1) >> 1; refs[1].pos = j;
-		refs[2].cls = FA_CLASS_C; refs[2].line = j >> 1;       refs[2].pos = i >> 1;
+		row_indices(FLIPAA_PRIMARY_FLIPTRI, 3, st, x0, j, n, idx);
 		return 3;
 	}
-	/* FLIPQUAD: top, right, bottom, left edge */
-	refs[0].cls = FA_CLASS_H; refs[0].line = j;     refs[0].pos = i;
-	refs[1].cls = FA_CLASS_V; refs[1].line = i + 1; refs[1].pos = j;
-	refs[2].cls = FA_CLASS_H; refs[2].line = j + 1; refs[2].pos = i;
-	refs[3].cls = FA_CLASS_V; refs[3].line = i;     refs[3].pos = j;
+	row_indices(FLIPAA_PRIMARY_FLIPQUAD, 4, st, x0, j, n, idx);
 	return 4;
 }
 
@@ -95,6 +102,9 @@ void fa_store_ranges(flipaa_primary primary, const flipaa_rect *pix, fa_store *s
 		v->line0 = x0; v->nlines = x1 - x0 + 1; v->pos0 = y0; v->npos = y1 - y0;
 		c->line0 = 0;  c->nlines = 0;           c->pos0 = 0;  c->npos = 0;
 	}
+	h->line_step = (size_t)h->npos; h->pos_step = 1;
+	v->line_step = 1;               v->pos_step = (size_t)v->nlines;
+	c->line_step = (size_t)c->npos; c->pos_step = 1;
 	h->base = 0;
 	v->base = h->base + (size_t)h->nlines * (size_t)h->npos;
 	c->base = v->base + (size_t)v->nlines * (size_t)v->npos;

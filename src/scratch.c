@@ -14,7 +14,8 @@
 enum {
 	PART_ROW_E, PART_ROW_BAD, PART_ROW_GMAX, PART_ROW_GSUM, PART_DECISION,
 	PART_PRIM_COLOUR, PART_REFINED_SUM, PART_COUNT, PART_PRIM_WEIGHT, PART_SAMPLES,
-	PART_OUT, PART_COUNTS, PART_ROW_SIG, PART_AUX, PARTS
+	PART_OUT, PART_COUNTS, PART_ROW_SIG, PART_AUX, PART_ROW_SBAD, PART_ROW_IDX, PART_ROW_IDX_PREV,
+	PART_RESOLVE_IDX, PARTS
 };
 
 flipaa_status fa_scratch_alloc(const flipaa_config *cfg, const fa_scratch_size *size, fa_scratch *sc)
@@ -25,12 +26,13 @@ flipaa_status fa_scratch_alloc(const flipaa_config *cfg, const fa_scratch_size *
 	const size_t count[PARTS] = {
 		16 * size->row, size->row, size->row, size->row, size->decide,
 		20 * size->resolve, 5 * size->resolve, size->resolve, size->resolve, size->samples,
-		5 * size->tile, size->tile, sig * size->row, sig * size->samples
+		5 * size->tile, size->tile, sig * size->row, sig * size->samples, 4 * size->row, 4 * size->row,
+		4 * size->row, 4 * size->resolve
 	};
 	const size_t elem[PARTS] = {
 		sizeof(uint16_t), 1, sizeof(uint32_t), sizeof(uint32_t), 1,
 		sizeof(float), sizeof(float), sizeof(float), sizeof(float), sizeof(fa_stored),
-		sizeof(float), 1, 1, sizeof(fa_aux)
+		sizeof(float), 1, 1, sizeof(fa_aux), 1, sizeof(size_t), sizeof(size_t), sizeof(size_t)
 	};
 	size_t offset[PARTS], total = 0;
 	int q;
@@ -60,6 +62,14 @@ flipaa_status fa_scratch_alloc(const flipaa_config *cfg, const fa_scratch_size *
 	sc->counts = FA_PART(uint8_t *, PART_COUNTS);
 	sc->rb.sig = FA_PART(uint8_t *, PART_ROW_SIG);
 	sc->aux = FA_PART(fa_aux *, PART_AUX);
+	sc->rb.sbad = FA_PART(uint8_t *, PART_ROW_SBAD);
+	sc->rb.idx = FA_PART(size_t *, PART_ROW_IDX);
+	sc->rb.idx_prev = FA_PART(size_t *, PART_ROW_IDX_PREV);
+	sc->rb.prev_st = NULL;
+	sc->rb.prev_x0 = 0;
+	sc->rb.prev_n = 0;
+	sc->rb.prev_k = 0;
+	sc->prim_idx = FA_PART(size_t *, PART_RESOLVE_IDX);
 #undef FA_PART
 	return FLIPAA_OK;
 }

@@ -39,36 +39,45 @@ static void plan_tile(const flipaa_frame *fr, const flipaa_rect *tile, fa_tile_p
 	pl->decide = dec;
 }
 
-/* Pixel (x, j), column p of a tile tw wide: its primary samples' colours
- * into the resolve buffer (non-finite ones as 0) and the number of finite
- * ones into *finite_prims; for a pixel to refine (refine != 0) also the
- * samples with their encoding into px (the strategies' view, kept in *full). */
-static void gather_pixel(const flipaa_frame *fr, const fa_store *st, int x, int j, int p, int tw,
-                         int refine, fa_scratch *sc, fa_pixel *px, fa_sample full[4], int *finite_prims)
+/* The primary colours of row j of the tile, slot by slot, into the resolve
+ * buffer (non-finite ones as 0); each pixel's finite ones into count[p],
+ * the weight of a pixel that is not refined.  Returns k. */
+static int gather_row(const flipaa_frame *fr, const fa_store *st, int x0, int j, int tw, fa_scratch *sc)
 {
-	fa_ref refs[4];
+	size_t *idx = sc->prim_idx;
+	int k = fa_row_indices(fr->cfg.primary, st, x0, j, tw, idx), s, p, ch;
+	for (p = 0; p < tw; p++)
+		sc->count[p] = 0.0f;
+	for (s = 0; s < k; s++) {
+		float *c = sc->prim_colour + (size_t)s * 5 * tw;
+		for (p = 0; p < tw; p++) {
+			const fa_stored *smp = &st->s[idx[(size_t)s * tw + p]];
+			int bad = fa_stored_bad(smp);
+			for (ch = 0; ch < 5; ch++)
+				c[(size_t)ch * tw + p] = bad ? 0.0f : smp->c[ch];
+			sc->count[p] += (float)!bad;
+		}
+	}
+	return k;
+}
+
+/* A pixel to refine, column p of the row gather_row took: its primary
+ * samples with their encoding (the strategies' view, kept in *full). */
+static void gather_refined(const flipaa_frame *fr, const fa_store *st, int x, int j, int p, int tw, int k,
+                           const fa_scratch *sc, fa_pixel *px, fa_sample full[4])
+{
 	int s, ch;
 	px->i = x;
 	px->j = j;
-	px->k = fa_pixel_refs(fr->cfg.primary, x, j, refs);
-	*finite_prims = 0;
-	for (s = 0; s < px->k; s++) {
-		const fa_stored *smp = &st->s[fa_store_index(st, &refs[s])];
-		int bad = fa_stored_bad(smp);
-		for (ch = 0; ch < 5; ch++)
-			sc->prim_colour[(s * 5 + ch) * tw + p] = bad ? 0.0f : smp->c[ch];
-		*finite_prims += !bad;
-		if (refine)
-			fa_expand_sample(fr, &full[s], smp);
-	}
-	if (!refine)
-		return;
+	px->k = k;
+	for (s = 0; s < k; s++)
+		fa_expand_sample(fr, &full[s], &st->s[sc->prim_idx[(size_t)s * tw + p]]);
 	px->have_range = 0;
 	memset(px->lo, 0, sizeof px->lo);
 	memset(px->hi, 0, sizeof px->hi);
 	for (s = 0; s < 4; s++)
-		px->prim[s] = s < px->k ? &full[s] : NULL;
-	for (s = 0; s < px->k; s++) {
+		px->prim[s] = s < k ? &full[s] : NULL;
+	for (s = 0; s < k; s++) {
 		const fa_sample *smp = &full[s];
 		if (smp->bad)
 			continue;
@@ -81,40 +90,48 @@ static void gather_pixel(const flipaa_frame *fr, const fa_store *st, int x, int 
 }
 
 /* Row j of the tile: gather, refine where the decisions say so, weigh and
- * resolve into the staged output. */
+ * resolve into the staged output.  A pixel that is not refined resolves
+ * to the box of its finite primaries (weight 1 each, nothing added). */
 static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, const fa_tile_plan *pl,
                                 int j, const fa_tracer *tr, void *call, fa_scratch *sc, int want_counts)
 {
 	const flipaa_rect *tile = &pl->tile;
-	int tw = tile->x1 - tile->x0, p, k = 0, ch;
+	int tw = tile->x1 - tile->x0, p, k, ch;
 	/* frame mode decided the whole window once; one-pass modes the tile's
 	 * decision rectangle */
 	const flipaa_rect *dr = pl->one_pass ? &pl->decide : &fr->win;
 	const uint8_t *drow = (pl->one_pass ? sc->decision : fr->decision) +
 	                      (size_t)(j - dr->y0) * (size_t)(dr->x1 - dr->x0) + (size_t)(tile->x0 - dr->x0);
+	uint8_t *counts = sc->counts + (size_t)(j - tile->y0) * tw;
 	fa_resolve_job job;
+	k = gather_row(fr, st, tile->x0, j, tw, sc);
+	memset(sc->refined_sum, 0, (size_t)5 * tw * sizeof *sc->refined_sum);
 	for (p = 0; p < tw; p++) {
-		int x = tile->x0 + p, finite_prims;
-		int refine = (drow[p] & FA_DECIDE_REFINE) && fr->refiner;
+		sc->prim_weight[p] = 1.0f;
+		if (want_counts)
+			counts[p] = (uint8_t)sc->count[p];
+	}
+	for (p = 0; p < tw; p++) {
+		int finite_prims;
 		fa_pixel px;
 		fa_sample full[4];
 		fa_refined ref;
-		memset(&ref, 0, sizeof ref);
-		gather_pixel(fr, st, x, j, p, tw, refine, sc, &px, full, &finite_prims);
-		k = px.k;
+		flipaa_status status;
 		if (drow[p] & FA_DECIDE_OBJECT)
 			tr->stats->pixels_object_edge++;
 		if (drow[p] & FA_DECIDE_QUIET)
 			tr->stats->pixels_texture_quiet++;
-		if (refine) {
-			flipaa_status status;
-			tr->stats->pixels_refined++;
-			status = fr->refiner->refine(fr, tr, call, &px, &ref);
-			if (status != FLIPAA_OK)
-				return status;
-			if (ref.escalated)
-				tr->stats->pixels_escalated++;
-		}
+		if (!(drow[p] & FA_DECIDE_REFINE) || !fr->refiner)
+			continue;
+		finite_prims = (int)sc->count[p];
+		memset(&ref, 0, sizeof ref);
+		gather_refined(fr, st, tile->x0 + p, j, p, tw, k, sc, &px, full);
+		tr->stats->pixels_refined++;
+		status = fr->refiner->refine(fr, tr, call, &px, &ref);
+		if (status != FLIPAA_OK)
+			return status;
+		if (ref.escalated)
+			tr->stats->pixels_escalated++;
 		for (ch = 0; ch < 5; ch++)
 			sc->refined_sum[ch * tw + p] = ref.sum[ch];
 		if (ref.own_primaries) {
@@ -124,12 +141,9 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 		} else if (ref.samples > 0) {
 			sc->prim_weight[p] = (float)fr->cfg.primary_weight;
 			sc->count[p] = (float)finite_prims * sc->prim_weight[p] + ref.weight;
-		} else {
-			sc->prim_weight[p] = 1.0f;
-			sc->count[p] = (float)finite_prims;
 		}
 		if (want_counts)
-			sc->counts[(size_t)(j - tile->y0) * tw + p] = (uint8_t)fa_imin(finite_prims + ref.samples, 255);
+			counts[p] = (uint8_t)fa_imin(finite_prims + ref.samples, 255);
 	}
 	job.n = tw;
 	job.k = k;

@@ -5,6 +5,7 @@
  * SPDX-License-Identifier: AGPL-3.0-or-later
  */
 #include "testutil.h"
+#include "flipaa_impl.h"
 
 /* Is (u, v) among the n points? (exact: all golden values are dyadic) */
 static int has_point(int n, const double *u, const double *v, double pu, double pv)
@@ -162,8 +163,65 @@ static void quadrant_shares(void)
 	}
 }
 
+/* The store's layout (patterns.c, fa_store_ranges): within a window every
+ * primary sample has one index in [0, count), distinct samples distinct
+ * ones, and fa_row_indices gives a row the indices fa_store_index gives its
+ * pixels one by one, for any part of any row. */
+static void store_layout(void)
+{
+	int prim, w, h, x0, y0;
+	for (prim = 0; prim < 2; prim++)
+		for (h = 1; h <= 7; h++)
+			for (w = 1; w <= 7; w++)
+				for (y0 = 0; y0 < 2; y0++)
+					for (x0 = 0; x0 < 2; x0++) {
+						flipaa_rect r = { 3 + x0, 5 + y0, 3 + x0 + w, 5 + y0 + h };
+						fa_store st;
+						fa_ref *seen, refs[4];
+						unsigned char *hit;
+						size_t idx[4 * 7], i;
+						int i0, i1, j, p, s, k;
+						fa_store_ranges((flipaa_primary)prim, &r, &st);
+						hit = calloc(st.count, 1);
+						seen = calloc(st.count, sizeof *seen);
+						if (!hit || !seen)
+							exit(99);
+						for (j = r.y0; j < r.y1; j++)
+							for (p = r.x0; p < r.x1; p++) {
+								k = fa_pixel_refs((flipaa_primary)prim, p, j, refs);
+								for (s = 0; s < k; s++) {
+									i = fa_store_index(&st, &refs[s]);
+									CHECK(i < st.count);
+									if (i >= st.count)
+										continue;
+									/* the same index: the same sample */
+									CHECK(!hit[i] || (seen[i].cls == refs[s].cls &&
+									      seen[i].line == refs[s].line && seen[i].pos == refs[s].pos));
+									hit[i] = 1;
+									seen[i] = refs[s];
+								}
+							}
+						for (i = 0; i < st.count; i++)
+							CHECK(hit[i]);
+						free(hit);
+						free(seen);
+						for (j = r.y0; j < r.y1; j++)
+							for (i0 = r.x0; i0 < r.x1; i0++)
+								for (i1 = i0 + 1; i1 <= r.x1; i1++) {
+									int n = i1 - i0;
+									k = fa_row_indices((flipaa_primary)prim, &st, i0, j, n, idx);
+									for (p = 0; p < n; p++) {
+										CHECK(fa_pixel_refs((flipaa_primary)prim, i0 + p, j, refs) == k);
+										for (s = 0; s < k; s++)
+											CHECK(idx[(size_t)s * n + p] == fa_store_index(&st, &refs[s]));
+									}
+								}
+					}
+}
+
 int main(void)
 {
+	store_layout();
 	quadrant_shares();
 	golden_positions();
 	unique_counts();
