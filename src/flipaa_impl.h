@@ -270,8 +270,13 @@ static inline uint16_t fa_encode(const fa_encoder *en, float c)
 /* nonzero if a stored colour has a NaN or infinite channel */
 static inline int fa_stored_bad(const fa_stored *s)
 {
-	return !(isfinite(s->c[0]) && isfinite(s->c[1]) && isfinite(s->c[2]) && isfinite(s->c[3]) &&
-	         isfinite(s->c[4]));
+	/* x - x is +0 for a finite x and NaN for an infinite or NaN one, so
+	 * one compare tests all five channels without a branch (every
+	 * gathered sample is tested; the library never builds with
+	 * -ffinite-math-only, which would fold x - x) */
+	float z = (s->c[0] - s->c[0]) + (s->c[1] - s->c[1]) + (s->c[2] - s->c[2]) + (s->c[3] - s->c[3]) +
+	          (s->c[4] - s->c[4]);
+	return z != z;
 }
 
 /* ---- the frame --------------------------------------------------------- */

@@ -41,27 +41,31 @@ static int clampi(int v, int lo, int hi)
 	return v < lo ? lo : (v > hi ? hi : v);
 }
 
-/* one loop per pattern, so fa_pixel_refs's branch folds away */
-static inline void row_indices(flipaa_primary primary, int k, const fa_store *st, int x0, int j, int n,
-                               size_t *idx)
-{
-	fa_ref refs[4];
-	int p, s;
-	for (p = 0; p < n; p++) {
-		fa_pixel_refs(primary, x0 + p, j, refs);
-		for (s = 0; s < k; s++)
-			idx[(size_t)s * n + p] = fa_store_index(st, &refs[s]);
-	}
-}
-
 int fa_row_indices(flipaa_primary primary, const fa_store *st, int x0, int j, int n, size_t *idx)
 {
-	if (primary == FLIPAA_PRIMARY_FLIPTRI) {
-		row_indices(FLIPAA_PRIMARY_FLIPTRI, 3, st, x0, j, n, idx);
-		return 3;
+	fa_ref a[4], b[4];
+	size_t at[4], step[2][4];
+	int k = fa_pixel_refs(primary, x0, j, a), s, p, q;
+	/* Every pattern is mirrored by the pixel's parity, so the step from
+	 * pixel x to x + 1 in each slot's index depends only on x's parity:
+	 * two steps found once give the row (unsigned arithmetic, as indices
+	 * are). */
+	for (s = 0; s < k; s++)
+		at[s] = fa_store_index(st, &a[s]);
+	for (q = 0; q < 2; q++) {
+		fa_pixel_refs(primary, x0 + q, j, a);
+		fa_pixel_refs(primary, x0 + q + 1, j, b);
+		for (s = 0; s < k; s++)
+			step[(x0 + q) & 1][s] = fa_store_index(st, &b[s]) - fa_store_index(st, &a[s]);
 	}
-	row_indices(FLIPAA_PRIMARY_FLIPQUAD, 4, st, x0, j, n, idx);
-	return 4;
+	for (s = 0; s < k; s++) {
+		size_t i = at[s], *out = idx + (size_t)s * n;
+		for (p = 0; p < n; p++) {
+			out[p] = i;
+			i += step[(x0 + p) & 1][s];
+		}
+	}
+	return k;
 }
 
 void fa_sample_position(flipaa_primary primary, const fa_ref *r, double *x, double *y)
