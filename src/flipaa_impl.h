@@ -191,6 +191,7 @@ void fa_quadrant_layout(const flipaa_config *cfg, int i_odd, int j_odd, fa_qlayo
 /* ---- small helpers shared by the files ---------------------------------- */
 static inline int fa_imin(int a, int b) { return a < b ? a : b; }
 static inline int fa_imax(int a, int b) { return a > b ? a : b; }
+static inline uint32_t fa_umax(uint32_t a, uint32_t b) { return a > b ? a : b; }
 /* lo <= v <= hi; false for NaN */
 static inline int fa_in_range(double v, double lo, double hi) { return v >= lo && v <= hi; }
 static inline int fa_rect_valid(const flipaa_rect *r) { return r->x0 < r->x1 && r->y0 < r->y1; }

@@ -76,7 +76,7 @@ int fa_edge_resolve(const fa_edge_set *es, float out[5])
 {
 	const int n = es->n;
 	int64_t v[4], d = 0;
-	uint32_t best = 0;
+	uint32_t best = 0, to0[FA_EDGE_MAX], after[FA_EDGE_MAX];
 	int a = -1, b = -1, p, q, ch, na = 0;
 	double side[FA_EDGE_MAX], suu = 0, suv = 0, svv = 0, su = 0, sv = 0, sy = 0, suy = 0, svy = 0;
 	double m[3][3], r[3], det, nu, nv, lo_a = 0, hi_b = 0, cov;
@@ -90,8 +90,22 @@ int fa_edge_resolve(const fa_edge_set *es, float out[5])
 		 * however much, and its mean is no colour of the side */
 		if (es->s[p].bad || !in_unit(es->s[p].c))
 			return 0;
+		to0[p] = fa_gradient(es->s[p].e, es->s[0].e);
+	}
+	for (p = n - 1; p >= 0; p--)
+		after[p] = p + 1 < n ? fa_umax(after[p + 1], to0[p + 1]) : 0;
+	/* the most different pair, the first in (p, q) order at a tie.  The
+	 * gradient is a distance (L1), so gradient(p, q) <= to0[p] + to0[q]:
+	 * a pair whose bound is not above the best so far cannot replace it
+	 * and is not computed, which leaves the pair found the same */
+	for (p = 0; p < n; p++) {
+		if (to0[p] + after[p] <= best)
+			continue;
 		for (q = p + 1; q < n; q++) {
-			uint32_t g = fa_gradient(es->s[p].e, es->s[q].e);
+			uint32_t g;
+			if (to0[p] + to0[q] <= best)
+				continue;
+			g = fa_gradient(es->s[p].e, es->s[q].e);
 			if (g > best) {
 				best = g;
 				a = p;

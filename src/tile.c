@@ -52,10 +52,14 @@ static int gather_row(const flipaa_frame *fr, const fa_store *st, int x0, int j,
 		float *c = sc->prim_colour + (size_t)s * 5 * tw;
 		for (p = 0; p < tw; p++) {
 			const fa_stored *smp = &st->s[idx[(size_t)s * tw + p]];
-			int bad = fa_stored_bad(smp);
+			if (fa_stored_bad(smp)) {
+				for (ch = 0; ch < 5; ch++)
+					c[(size_t)ch * tw + p] = 0.0f;
+				continue;
+			}
 			for (ch = 0; ch < 5; ch++)
-				c[(size_t)ch * tw + p] = bad ? 0.0f : smp->c[ch];
-			sc->count[p] += (float)!bad;
+				c[(size_t)ch * tw + p] = smp->c[ch];
+			sc->count[p] += 1.0f;
 		}
 	}
 	return k;

@@ -7,6 +7,8 @@
  */
 #include "flipaa_impl.h"
 
+#include <limits.h>
+
 #include <math.h>
 #include <string.h>
 
@@ -196,6 +198,42 @@ void fa_fill_sample(const flipaa_frame *fr, fa_sample *s, const fa_packet *p, in
 	fa_expand_sample(fr, s, &st);
 }
 
+/* The owner of a sample (fa_sample_owner) has one coordinate set by the
+ * sample's line alone (y for H and C, x for V) and the other by its
+ * position alone, each non-decreasing in it, so the samples `own` owns are
+ * a range of lines by a range of positions: narrows [*l0, *l1] x [*p0, *p1]
+ * to them; 0 if there are none. */
+static int owned_ranges(const flipaa_frame *fr, int c, const flipaa_rect *own, int *l0, int *l1, int *p0,
+                        int *p1)
+{
+	const int line_is_x = c == FA_CLASS_V;
+	int lo = INT_MAX, hi = INT_MIN, plo = INT_MAX, phi = INT_MIN, v;
+	for (v = *l0; v <= *l1; v++) {
+		fa_ref r = { c, v, *p0 };
+		int ox, oy, o;
+		fa_sample_owner(fr->cfg.primary, &fr->win, &r, &ox, &oy);
+		o = line_is_x ? ox : oy;
+		if (o >= (line_is_x ? own->x0 : own->y0) && o < (line_is_x ? own->x1 : own->y1)) {
+			lo = fa_imin(lo, v);
+			hi = fa_imax(hi, v);
+		}
+	}
+	for (v = *p0; v <= *p1; v++) {
+		fa_ref r = { c, *l0, v };
+		int ox, oy, o;
+		fa_sample_owner(fr->cfg.primary, &fr->win, &r, &ox, &oy);
+		o = line_is_x ? oy : ox;
+		if (o >= (line_is_x ? own->y0 : own->x0) && o < (line_is_x ? own->y1 : own->x1)) {
+			plo = fa_imin(plo, v);
+			phi = fa_imax(phi, v);
+		}
+	}
+	if (lo > hi || plo > phi)
+		return 0;
+	*l0 = lo; *l1 = hi; *p0 = plo; *p1 = phi;
+	return 1;
+}
+
 flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_rect *own,
                              const fa_tracer *tr_in)
 {
@@ -229,6 +267,8 @@ flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_
 			p0 = fa_imax(p0, op0); p1 = fa_imin(p1, op1);
 			if (l0 > l1 || p0 > p1)
 				continue;
+			if (!owned_ranges(fr, c, own, &l0, &l1, &p0, &p1))
+				continue;
 		}
 		/* packets: 2x2 groups of (line, pos), aligned globally */
 		lg0 = l0 >> 1;
@@ -247,15 +287,8 @@ flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_
 					r.pos = 2 * pg + (l & 1);
 					p.valid[l] = 0;
 					p.x[l] = p.y[l] = 0.0;
-					if (r.line < cr->line0 || r.line >= cr->line0 + cr->nlines ||
-					    r.pos < cr->pos0 || r.pos >= cr->pos0 + cr->npos)
+					if (r.line < l0 || r.line > l1 || r.pos < p0 || r.pos > p1)
 						continue;
-					if (own) {
-						int ox, oy;
-						fa_sample_owner(fr->cfg.primary, &fr->win, &r, &ox, &oy);
-						if (ox < own->x0 || ox >= own->x1 || oy < own->y0 || oy >= own->y1)
-							continue;
-					}
 					p.valid[l] = -1;
 					idx[l] = fa_store_index(st, &r);
 					fa_sample_position(fr->cfg.primary, &r, &p.x[l], &p.y[l]);
