@@ -201,36 +201,28 @@ void fa_fill_sample(const flipaa_frame *fr, fa_sample *s, const fa_packet *p, in
 /* The owner of a sample (fa_sample_owner) has one coordinate set by the
  * sample's line alone (y for H and C, x for V) and the other by its
  * position alone, each non-decreasing in it, so the samples `own` owns are
- * a range of lines by a range of positions: narrows [*l0, *l1] x [*p0, *p1]
- * to them; 0 if there are none. */
-static int owned_ranges(const flipaa_frame *fr, int c, const flipaa_rect *own, int *l0, int *l1, int *p0,
-                        int *p1)
+ * a range of lines by a range of positions.  owned_span narrows [*lo, *hi]
+ * (lines when by_line, else positions; the other index fixed at `other`)
+ * to the part whose owner coordinate lies in `own`; 0 if none does. */
+static int owned_span(const flipaa_frame *fr, int c, const flipaa_rect *own, int by_line, int other, int *lo,
+                      int *hi)
 {
-	const int line_is_x = c == FA_CLASS_V;
-	int lo = INT_MAX, hi = INT_MIN, plo = INT_MAX, phi = INT_MIN, v;
-	for (v = *l0; v <= *l1; v++) {
-		fa_ref r = { c, v, *p0 };
+	const int use_x = (c == FA_CLASS_V) == by_line;
+	int a = INT_MAX, b = INT_MIN, v;
+	for (v = *lo; v <= *hi; v++) {
+		fa_ref r = { c, by_line ? v : other, by_line ? other : v };
 		int ox, oy, o;
 		fa_sample_owner(fr->cfg.primary, &fr->win, &r, &ox, &oy);
-		o = line_is_x ? ox : oy;
-		if (o >= (line_is_x ? own->x0 : own->y0) && o < (line_is_x ? own->x1 : own->y1)) {
-			lo = fa_imin(lo, v);
-			hi = fa_imax(hi, v);
+		o = use_x ? ox : oy;
+		if (o >= (use_x ? own->x0 : own->y0) && o < (use_x ? own->x1 : own->y1)) {
+			a = fa_imin(a, v);
+			b = fa_imax(b, v);
 		}
 	}
-	for (v = *p0; v <= *p1; v++) {
-		fa_ref r = { c, *l0, v };
-		int ox, oy, o;
-		fa_sample_owner(fr->cfg.primary, &fr->win, &r, &ox, &oy);
-		o = line_is_x ? oy : ox;
-		if (o >= (line_is_x ? own->y0 : own->x0) && o < (line_is_x ? own->y1 : own->x1)) {
-			plo = fa_imin(plo, v);
-			phi = fa_imax(phi, v);
-		}
-	}
-	if (lo > hi || plo > phi)
+	if (a > b)
 		return 0;
-	*l0 = lo; *l1 = hi; *p0 = plo; *p1 = phi;
+	*lo = a;
+	*hi = b;
 	return 1;
 }
 
@@ -267,7 +259,7 @@ flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_
 			p0 = fa_imax(p0, op0); p1 = fa_imin(p1, op1);
 			if (l0 > l1 || p0 > p1)
 				continue;
-			if (!owned_ranges(fr, c, own, &l0, &l1, &p0, &p1))
+			if (!owned_span(fr, c, own, 1, p0, &l0, &l1) || !owned_span(fr, c, own, 0, l0, &p0, &p1))
 				continue;
 		}
 		/* packets: 2x2 groups of (line, pos), aligned globally */
