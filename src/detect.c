@@ -52,7 +52,7 @@ static void encode_slot(const flipaa_frame *fr, const fa_store *st, const size_t
 void fa_row_gradients(const flipaa_frame *fr, const fa_store *st, int x0, int j, fa_rowbuf *rb)
 {
 	fa_grad_job job;
-	int p, k, s, n = rb->n, written[4] = { 0, 0, 0, 0 };
+	int p, k, s, n = rb->n;
 	size_t *swap = rb->idx;
 	rb->idx = rb->idx_prev;
 	rb->idx_prev = swap;
@@ -61,17 +61,16 @@ void fa_row_gradients(const flipaa_frame *fr, const fa_store *st, int x0, int j,
 		uint16_t *e = rb->e + (size_t)s * 4 * n;
 		uint8_t *sbad = rb->sbad + (size_t)s * n;
 		int t = kept_slot(rb, st, x0, k, s);
-		if (t == s && !written[s]) {
-			written[s] = 1;   /* already in place */
-			continue;
-		}
-		if (t >= 0 && !written[t]) {
+		if (t == s)
+			continue;   /* already in place */
+		/* slots are filled in order, so only a later slot t still holds
+		 * the row before's encodings */
+		if (t > s) {
 			memcpy(e, rb->e + (size_t)t * 4 * n, (size_t)4 * n * sizeof *e);
 			memcpy(sbad, rb->sbad + (size_t)t * n, (size_t)n);
 		} else {
 			encode_slot(fr, st, rb->idx + (size_t)s * n, n, e, sbad);
 		}
-		written[s] = 1;
 	}
 	for (p = 0; p < n; p++) {
 		uint8_t bad = 0;
