@@ -90,12 +90,13 @@
  * Memory
  * ---------------------------------------------------------------------------
  * Frame mode keeps one record per unique primary sample of the window,
- * its 5 floats of colour (FLIPAA_SAMPLE_BYTES, 20 bytes), and one byte per
+ * its colour as 4 floats (FLIPAA_SAMPLE_BYTES, 16 bytes: r, g, b and
+ * transmit; filter is not kept, see flipaa_render_tile), and one byte per
  * pixel of the window (its gradient's bucket after the presample pass, its
  * decision after flipaa_frame_finish_presample, so tile calls decide
  * nothing again):
- *      FLIPTRI   1.25 samples/pixel -> 26 bytes per pixel
- *      FLIPQUAD  2.00 samples/pixel -> 41 bytes per pixel
+ *      FLIPTRI   1.25 samples/pixel -> 21 bytes per pixel
+ *      FLIPQUAD  2.00 samples/pixel -> 33 bytes per pixel
  * (plus one line of samples along the window's right and bottom edge).
  * Every frame with a gamma other than 1 also keeps its encoding table
  * (under 1 MB, every mode).
@@ -147,7 +148,7 @@ extern "C" {
 #define FLIPAA_TREE_MAX_DEPTH 4
 
 /** Bytes of frame store per unique primary sample (see "Memory"). */
-#define FLIPAA_SAMPLE_BYTES 20
+#define FLIPAA_SAMPLE_BYTES 16
 /** Bytes more per sample with a first-hit signal flag (see "Memory"). */
 #define FLIPAA_SIGNAL_BYTES 8
 
@@ -378,7 +379,10 @@ typedef struct flipaa_trace_args {
 	const double *x;       /* [4]: trace coordinates, see "Coordinates" */
 	const double *y;       /* [4] */
 	float *r, *g, *b;      /* [4] each, written by the callback */
-	float *f, *t;          /* [4] filter and transmit, written by the callback */
+	float *f, *t;          /* [4] filter and transmit, written by the callback
+	                          (filter only marks a sample non-finite: the
+	                          library does not carry it, see
+	                          flipaa_render_tile) */
 	unsigned kind;         /* FLIPAA_RAYS_* */
 	int active;            /* number of active lanes, 1..4 */
 	void *user;            /* the pointer given to the tile call */
@@ -457,7 +461,9 @@ flipaa_status flipaa_presample(flipaa_frame *frame, const flipaa_rect *tile,
 flipaa_status flipaa_frame_finish_presample(flipaa_frame *frame);
 
 /** Detect, refine and resolve one tile.  Writes 5 floats (r, g, b, f, t)
- *  per pixel to out: pixel (i, j) of the tile at
+ *  per pixel to out, f always 0: POV-Ray's output never reads a pixel's
+ *  filter (its alpha is 1 - transmit), so the library does not carry it
+ *  and keeps 4 floats per stored sample.  Pixel (i, j) of the tile is at
  *  out[(j - tile->y0) * out_stride + (i - tile->x0) * 5], out_stride in
  *  floats >= 5 * tile width.  If counts is not NULL, also writes the number
  *  of samples averaged into each pixel (1..255) at

@@ -20,10 +20,17 @@
  * gradient of 1 (gradient units) is FA_ENC_ONE integer units. */
 #define FA_ENC_ONE 65535u
 
+/* The colour channels the library carries: r, g, b and transmit.  Filter
+ * is not among them: POV-Ray's output never reads it (a pixel's alpha is
+ * 1 - transmit), so it is not kept, a pixel's filter is 0, and a traced
+ * filter only counts for the sample's non-finite flag (fa_store_colour). */
+#define FA_CH 4
+enum { FA_CH_TRANSMIT = 3 };
+
 /* A traced sample as the refinement strategies see it: colour, encoding
  * and the non-finite flag. */
 typedef struct fa_sample {
-	float c[5];      /* linear r, g, b, filter, transmit */
+	float c[FA_CH];  /* linear r, g, b, transmit */
 	uint16_t e[4];   /* encoded r, g, b, transmit (0 when transmit is unused) */
 	uint8_t bad;     /* nonzero: some channel was NaN or infinite */
 } fa_sample;
@@ -32,7 +39,7 @@ typedef struct fa_sample {
  * only, as traced.  Its encoding is a table look-up away (fa_encode) and
  * costs less to redo than to keep; the flag is the colour's own. */
 typedef struct fa_stored {
-	float c[5];      /* linear r, g, b, filter, transmit */
+	float c[FA_CH];  /* linear r, g, b, transmit */
 } fa_stored;
 _Static_assert(sizeof(fa_stored) == FLIPAA_SAMPLE_BYTES, "flipaa.h promises this record size");
 
@@ -137,17 +144,16 @@ typedef struct fa_grad_job {
 	uint32_t *gsum;   /* [n] sum of the pair-wise gradients */
 } fa_grad_job;
 
-/* Resolve job: out[p * 5 + ch] = (pw[p] * psum + rsum[ch * stride + p]) / count[p]
+/* Resolve job: out[p * FA_CH + ch] = (pw[p] * psum + rsum[ch * stride + p]) / count[p]
  * with psum = ((c[s0] + c[s1]) + c[s2]) (+ c[s3]) where channel ch of slot s
- * of pixel p is c[(s * 5 + ch) * stride + p]; count 0 gives 0. */
+ * of pixel p is c[(s * FA_CH + ch) * stride + p]; count 0 gives 0. */
 typedef struct fa_resolve_job {
 	int n, k, stride;
 	const float *c;
 	const float *rsum;
 	const float *count;
 	const float *pw;
-	float *out;
-	size_t out_pixel_stride; /* floats between pixels of out (5) */
+	float *out;              /* [n][FA_CH] */
 } fa_resolve_job;
 
 typedef struct fa_kernels {
@@ -275,8 +281,7 @@ static inline int fa_stored_bad(const fa_stored *s)
 	 * one compare tests all five channels without a branch (every
 	 * gathered sample is tested; the library never builds with
 	 * -ffinite-math-only, which would fold x - x) */
-	float z = (s->c[0] - s->c[0]) + (s->c[1] - s->c[1]) + (s->c[2] - s->c[2]) + (s->c[3] - s->c[3]) +
-	          (s->c[4] - s->c[4]);
+	float z = (s->c[0] - s->c[0]) + (s->c[1] - s->c[1]) + (s->c[2] - s->c[2]) + (s->c[3] - s->c[3]);
 	return z != z;
 }
 
@@ -343,6 +348,18 @@ void fa_tracer_init(fa_tracer *tr, flipaa_trace_fn fn, void *user, flipaa_stats 
 int fa_trace_packet(const fa_tracer *tr, fa_packet *p, unsigned kind);
 /* Colour, encoded colour and non-finite flag of lane l of a traced packet. */
 void fa_fill_sample(const flipaa_frame *fr, fa_sample *s, const fa_packet *p, int l);
+/* Lane l of a traced packet as a stored colour.  A non-finite filter makes
+ * the transmit NaN, so the sample stays non-finite as when filter was kept:
+ * f - f is +0 for a finite f, and t + 0 equals t (a -0 becomes +0, which
+ * every use reads alike). */
+static inline void fa_store_colour(fa_stored *s, const fa_packet *p, int l)
+{
+	s->c[0] = p->r[l];
+	s->c[1] = p->g[l];
+	s->c[2] = p->b[l];
+	s->c[3] = p->t[l] + (p->f[l] - p->f[l]);
+}
+
 /* The same of a stored sample. */
 void fa_expand_sample(const flipaa_frame *fr, fa_sample *s, const fa_stored *st);
 /* Encoded r, g, b, t of a finite stored sample into e[0..3]. */
@@ -383,14 +400,14 @@ typedef struct fa_scratch {
 	unsigned char *mem;   /* the one allocation; fa_scratch_free frees it */
 	fa_rowbuf rb;         /* [row] */
 	uint8_t *decision;    /* [decide] FA_DECIDE_* bits */
-	float *prim_colour;   /* [4 slots][5 ch][resolve] primary colours */
+	float *prim_colour;   /* [4 slots][FA_CH ch][resolve] primary colours */
 	size_t *prim_idx;     /* [4 slots][resolve] their store indices */
-	float *refined_sum;   /* [5 ch][resolve] refinement samples' weighted sums */
+	float *refined_sum;   /* [FA_CH ch][resolve] refinement samples' weighted sums */
 	float *count;         /* [resolve] total weight of the pixel's samples */
 	float *prim_weight;   /* [resolve] weight of each primary sample */
 	fa_stored *samples;   /* [samples] */
 	fa_aux *aux;          /* [samples] with FLIPAA_FLAGS_SIGNALS, else NULL */
-	float *out;           /* [tile][5] staged output: written out only when the
+	float *out;           /* [tile][FA_CH] staged output: written out only when the
 	                         whole tile succeeded, so an aborted call writes nothing */
 	uint8_t *counts;      /* [tile] staged sample counts */
 } fa_scratch;
@@ -446,7 +463,7 @@ typedef struct fa_edge_set {
 } fa_edge_set;
 /* If the samples fit one straight edge, the pixel's colour from the edge's
  * coverage into out and 1; else 0 (keep the box filter). */
-int fa_edge_resolve(const fa_edge_set *es, float out[5]);
+int fa_edge_resolve(const fa_edge_set *es, float out[FA_CH]);
 
 /* ---- signals.c: first-hit signals (FLIPAA_FLAGS_SIGNALS) ---------------- */
 #define FA_SIG_OBJECT 0x1u   /* two of the pixel's primary samples hit different objects */
@@ -489,7 +506,7 @@ typedef struct fa_pixel {
  *   (prim_weight x sum of finite primaries + sum) / (finite primaries x prim_weight + weight)
  * with prim_weight = cfg.primary_weight when samples > 0, else 1. */
 typedef struct fa_refined {
-	float sum[5];     /* weighted sum of the refinement samples (r, g, b, f, t) */
+	float sum[FA_CH]; /* weighted sum of the refinement samples (r, g, b, t) */
 	float weight;     /* their total weight */
 	int samples;      /* finite refinement samples (the sample-count map) */
 	int escalated;    /* nonzero if a second level was traced */
@@ -534,7 +551,7 @@ static inline void fa_encode_stored(const flipaa_frame *fr, const fa_stored *s, 
 	e[0] = fa_encode(&fr->enc, s->c[0]);
 	e[1] = fa_encode(&fr->enc, s->c[1]);
 	e[2] = fa_encode(&fr->enc, s->c[2]);
-	e[3] = fr->cfg.use_transmit ? fa_encode_powf(s->c[4], 1.0f) : 0;
+	e[3] = fr->cfg.use_transmit ? fa_encode_powf(s->c[FA_CH_TRANSMIT], 1.0f) : 0;
 }
 
 #endif /* FLIPAA_IMPL_H */

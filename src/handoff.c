@@ -708,7 +708,7 @@ out:
  *     gamma G
  *     tag TEXT
  *     layout rows                        (every class in image rows)
- *     records N 20 little|big
+ *     records N 16 little|big
  *     <N records>
  *     check HHHHHHHHHHHHHHHH            (FNV-1a 64 of everything before it)
  */

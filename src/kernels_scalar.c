@@ -44,12 +44,12 @@ void fa_resolve_scalar(const fa_resolve_job *job)
 	const int n = job->n, k = job->k, st = job->stride;
 	int p, ch, s;
 	for (p = 0; p < n; p++) {
-		float *o = job->out + (size_t)p * job->out_pixel_stride;
+		float *o = job->out + (size_t)p * FA_CH;
 		float cnt = job->count[p], pw = job->pw[p];
-		for (ch = 0; ch < 5; ch++) {
+		for (ch = 0; ch < FA_CH; ch++) {
 			float sum = job->c[(size_t)ch * st + p];
 			for (s = 1; s < k; s++)
-				sum = sum + job->c[(size_t)(s * 5 + ch) * st + p];
+				sum = sum + job->c[(size_t)(s * FA_CH + ch) * st + p];
 			sum = pw * sum;
 			sum = sum + job->rsum[(size_t)ch * st + p];
 			o[ch] = cnt > 0.0f ? sum / cnt : 0.0f;

@@ -89,12 +89,12 @@ void FA_SSE_SUFFIX(fa_resolve)(const fa_resolve_job *job)
 		__m128 cnt = _mm_loadu_ps(job->count + p);
 		__m128 ok = _mm_cmpgt_ps(cnt, zero);
 		__m128 pw = _mm_loadu_ps(job->pw + p);
-		float res[5][4];
+		float res[FA_CH][4];
 		int ch, s, l;
-		for (ch = 0; ch < 5; ch++) {
+		for (ch = 0; ch < FA_CH; ch++) {
 			__m128 sum = _mm_loadu_ps(job->c + (size_t)ch * st + p);
 			for (s = 1; s < k; s++)
-				sum = _mm_add_ps(sum, _mm_loadu_ps(job->c + (size_t)(s * 5 + ch) * st + p));
+				sum = _mm_add_ps(sum, _mm_loadu_ps(job->c + (size_t)(s * FA_CH + ch) * st + p));
 			sum = _mm_mul_ps(pw, sum);
 			sum = _mm_add_ps(sum, _mm_loadu_ps(job->rsum + (size_t)ch * st + p));
 			/* lanes with count 0 divide by 1 and are then masked to 0 */
@@ -102,8 +102,8 @@ void FA_SSE_SUFFIX(fa_resolve)(const fa_resolve_job *job)
 			                                                   _mm_andnot_ps(ok, _mm_set1_ps(1.0f))))));
 		}
 		for (l = 0; l < 4; l++) {
-			float *o = job->out + (size_t)(p + l) * job->out_pixel_stride;
-			for (ch = 0; ch < 5; ch++)
+			float *o = job->out + (size_t)(p + l) * FA_CH;
+			for (ch = 0; ch < FA_CH; ch++)
 				o[ch] = res[ch][l];
 		}
 	}
@@ -114,7 +114,7 @@ void FA_SSE_SUFFIX(fa_resolve)(const fa_resolve_job *job)
 		tail.rsum = job->rsum + p;
 		tail.count = job->count + p;
 		tail.pw = job->pw + p;
-		tail.out = job->out + (size_t)p * job->out_pixel_stride;
+		tail.out = job->out + (size_t)p * FA_CH;
 		fa_resolve_scalar(&tail);
 	}
 }

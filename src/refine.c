@@ -77,11 +77,11 @@ static void edge_add(fa_edge_set *es, int i, int j, const fa_packet *p, int l, c
  * count), the primaries included */
 static void edge_result(const fa_edge_set *es, fa_refined *out)
 {
-	float c[5];
+	float c[FA_CH];
 	int ch;
 	if (!fa_edge_resolve(es, c))
 		return;
-	for (ch = 0; ch < 5; ch++)
+	for (ch = 0; ch < FA_CH; ch++)
 		out->sum[ch] = c[ch] * (float)es->n;
 	out->weight = (float)es->n;
 	out->samples = es->n;
@@ -107,7 +107,7 @@ typedef struct fa_whole {
 /* Trace one level of pixel (i, j) with `pattern`: adds each packet's sum to
  * sum[] and the finite samples to the count and range of w. */
 static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, int i, int j,
-                                 flipaa_refine pattern, int level, float sum[5], fa_whole *w,
+                                 flipaa_refine pattern, int level, float sum[FA_CH], fa_whole *w,
                                  fa_sample *keep, int *nkeep, fa_edge_set *es)
 {
 	double u[16], v[16], stratum;
@@ -115,7 +115,7 @@ static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, in
 	for (base = 0; base < n; base += 4) {
 		fa_packet p;
 		fa_sample smp[4];
-		float lane[4][5];
+		float lane[4][FA_CH];
 		for (l = 0; l < 4; l++)
 			set_refine_lane(fr, &p, l, i, j, level, base + l, u, v, stratum);
 		if (fa_trace_packet(tr, &p, rays_kind(level)))
@@ -126,7 +126,7 @@ static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, in
 				keep[(*nkeep)++] = smp[l];
 			if (es)
 				edge_add(es, i, j, &p, l, &smp[l]);
-			for (ch = 0; ch < 5; ch++)
+			for (ch = 0; ch < FA_CH; ch++)
 				lane[l][ch] = smp[l].bad ? 0.0f : smp[l].c[ch];
 			if (smp[l].bad) {
 				tr->stats->nonfinite_samples++;
@@ -140,7 +140,7 @@ static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, in
 			w->have_range = 1;
 		}
 		/* pair-wise within the packet, then into the level's sum */
-		for (ch = 0; ch < 5; ch++)
+		for (ch = 0; ch < FA_CH; ch++)
 			sum[ch] = sum[ch] + ((lane[0][ch] + lane[1][ch]) + (lane[2][ch] + lane[3][ch]));
 	}
 	return FLIPAA_OK;
@@ -163,7 +163,7 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
                                   const fa_pixel *px, fa_refined *out)
 {
 	const flipaa_config *cfg = &fr->cfg;
-	float first[5] = { 0, 0, 0, 0, 0 }, second[5] = { 0, 0, 0, 0, 0 };
+	float first[FA_CH] = { 0, 0, 0, 0 }, second[FA_CH] = { 0, 0, 0, 0 };
 	fa_whole w;
 	fa_sample kept[16];
 	fa_edge_set edge, *es = NULL;
@@ -193,7 +193,7 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 			return st;
 		out->escalated = 1;
 	}
-	for (ch = 0; ch < 5; ch++)
+	for (ch = 0; ch < FA_CH; ch++)
 		out->sum[ch] = first[ch] + second[ch];
 	out->weight = (float)w.samples;
 	out->samples = w.samples;
@@ -215,7 +215,7 @@ static int three_of_four_quadrants(unsigned mask)
 
 /* Per-quadrant sums of the finite refinement samples. */
 typedef struct fa_quad_sums {
-	float sum[4][5];
+	float sum[4][FA_CH];
 	int n[4];
 	int samples;          /* finite refinement samples, all quadrants */
 } fa_quad_sums;
@@ -292,7 +292,7 @@ static flipaa_status quadrant_level(const flipaa_frame *fr, const fa_tracer *tr,
 				continue;
 			}
 			q = quad[s];
-			for (ch = 0; ch < 5; ch++)
+			for (ch = 0; ch < FA_CH; ch++)
 				qs->sum[q][ch] = qs->sum[q][ch] + smp->c[ch];
 			qs->n[q]++;
 			qs->samples++;
@@ -313,13 +313,13 @@ static void combine_quadrants(const fa_quad_sums *qs, fa_refined *out)
 	for (q = 0; q < 4; q++)
 		if (qs->n[q] > m)
 			m = qs->n[q];
-	for (ch = 0; ch < 5; ch++)
+	for (ch = 0; ch < FA_CH; ch++)
 		out->sum[ch] = 0.0f;
 	out->weight = 0.0f;
 	for (q = 0; q < 4; q++) {
 		if (qs->n[q] == 0)
 			continue;
-		for (ch = 0; ch < 5; ch++)
+		for (ch = 0; ch < FA_CH; ch++)
 			out->sum[ch] = out->sum[ch] +
 			               (qs->n[q] == m ? qs->sum[q][ch] : qs->sum[q][ch] * ((float)m / (float)qs->n[q]));
 		out->weight = out->weight + (float)m;

@@ -239,7 +239,7 @@ static const fa_sample *point_at(const fa_tree_cache *c, const tree_pixel *px, i
 
 /* The running result of a pixel. */
 typedef struct fa_tree_result {
-	float sum[5];     /* weighted sum of the pixel's good points */
+	float sum[FA_CH]; /* weighted sum of the pixel's good points */
 	float weight;     /* the sum of their weights */
 	int deepest;      /* deepest level a cell reached (1..depth) */
 } fa_tree_result;
@@ -356,7 +356,7 @@ static flipaa_status refine_tree(const flipaa_frame *fr, const fa_tracer *tr, vo
 				                              cur[q].y + (a >> 1) * size);
 				if (p->bad)
 					continue;
-				for (ch = 0; ch < 5; ch++)
+				for (ch = 0; ch < FA_CH; ch++)
 					res->sum[ch] = res->sum[ch] + w * p->c[ch];
 				res->weight = res->weight + w;
 			}
@@ -386,7 +386,7 @@ static flipaa_status refine_tree(const flipaa_frame *fr, const fa_tracer *tr, vo
 		memcpy(cur, next, (size_t)nnext * sizeof *cur);
 		ncur = nnext;
 	}
-	for (ch = 0; ch < 5; ch++)
+	for (ch = 0; ch < FA_CH; ch++)
 		out->sum[ch] = res->sum[ch];
 	out->weight = res->weight;
 	out->samples = px.npts;

@@ -39,7 +39,7 @@
  * have 11 or more. */
 #define FA_EDGE_MIN_SAMPLES 8
 
-static int in_unit(const float c[5])
+static int in_unit(const float c[FA_CH])
 {
 	return c[0] >= 0.0f && c[0] <= 1.0f && c[1] >= 0.0f && c[1] <= 1.0f && c[2] >= 0.0f && c[2] <= 1.0f;
 }
@@ -72,7 +72,7 @@ static double halfplane_area(double nu, double nv, double c)
 	return area > 0 ? 0.5 * area : -0.5 * area;
 }
 
-int fa_edge_resolve(const fa_edge_set *es, float out[5])
+int fa_edge_resolve(const fa_edge_set *es, float out[FA_CH])
 {
 	const int n = es->n;
 	int64_t v[4], d = 0;
@@ -80,7 +80,7 @@ int fa_edge_resolve(const fa_edge_set *es, float out[5])
 	int a = -1, b = -1, p, q, ch, na = 0;
 	double side[FA_EDGE_MAX], suu = 0, suv = 0, svv = 0, su = 0, sv = 0, sy = 0, suy = 0, svy = 0;
 	double m[3][3], r[3], det, nu, nv, lo_a = 0, hi_b = 0, cov;
-	double ca[5] = { 0, 0, 0, 0, 0 }, cb[5] = { 0, 0, 0, 0, 0 };
+	double ca[FA_CH] = { 0, 0, 0, 0 }, cb[FA_CH] = { 0, 0, 0, 0 };
 	int have_a = 0, have_b = 0, inner[2] = { 0, 0 };
 	if (n < FA_EDGE_MIN_SAMPLES)
 		return 0;
@@ -165,13 +165,13 @@ int fa_edge_resolve(const fa_edge_set *es, float out[5])
 			if (!have_a || t < lo_a)
 				lo_a = t;
 			have_a = 1;
-			for (ch = 0; ch < 5; ch++)
+			for (ch = 0; ch < FA_CH; ch++)
 				ca[ch] += es->s[p].c[ch];
 		} else {
 			if (!have_b || t > hi_b)
 				hi_b = t;
 			have_b = 1;
-			for (ch = 0; ch < 5; ch++)
+			for (ch = 0; ch < FA_CH; ch++)
 				cb[ch] += es->s[p].c[ch];
 		}
 	}
@@ -179,7 +179,7 @@ int fa_edge_resolve(const fa_edge_set *es, float out[5])
 		return 0;
 	/* 4. coverage of side A */
 	cov = halfplane_area(nu, nv, 0.5 * (lo_a + hi_b));
-	for (ch = 0; ch < 5; ch++)
+	for (ch = 0; ch < FA_CH; ch++)
 		out[ch] = (float)(cov * ca[ch] / na + (1.0 - cov) * cb[ch] / (n - na));
 	return 1;
 }

@@ -49,15 +49,15 @@ static int gather_row(const flipaa_frame *fr, const fa_store *st, int x0, int j,
 	for (p = 0; p < tw; p++)
 		sc->count[p] = 0.0f;
 	for (s = 0; s < k; s++) {
-		float *c = sc->prim_colour + (size_t)s * 5 * tw;
+		float *c = sc->prim_colour + (size_t)s * FA_CH * tw;
 		for (p = 0; p < tw; p++) {
 			const fa_stored *smp = &st->s[idx[(size_t)s * tw + p]];
 			if (fa_stored_bad(smp)) {
-				for (ch = 0; ch < 5; ch++)
+				for (ch = 0; ch < FA_CH; ch++)
 					c[(size_t)ch * tw + p] = 0.0f;
 				continue;
 			}
-			for (ch = 0; ch < 5; ch++)
+			for (ch = 0; ch < FA_CH; ch++)
 				c[(size_t)ch * tw + p] = smp->c[ch];
 			sc->count[p] += 1.0f;
 		}
@@ -109,7 +109,7 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 	uint8_t *counts = sc->counts + (size_t)(j - tile->y0) * tw;
 	fa_resolve_job job;
 	k = gather_row(fr, st, tile->x0, j, tw, sc);
-	memset(sc->refined_sum, 0, (size_t)5 * tw * sizeof *sc->refined_sum);
+	memset(sc->refined_sum, 0, (size_t)FA_CH * tw * sizeof *sc->refined_sum);
 	for (p = 0; p < tw; p++) {
 		sc->prim_weight[p] = 1.0f;
 		if (want_counts)
@@ -136,7 +136,7 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 			return status;
 		if (ref.escalated)
 			tr->stats->pixels_escalated++;
-		for (ch = 0; ch < 5; ch++)
+		for (ch = 0; ch < FA_CH; ch++)
 			sc->refined_sum[ch * tw + p] = ref.sum[ch];
 		if (ref.own_primaries) {
 			sc->prim_weight[p] = 0.0f;
@@ -156,8 +156,7 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 	job.rsum = sc->refined_sum;
 	job.count = sc->count;
 	job.pw = sc->prim_weight;
-	job.out = sc->out + (size_t)(j - tile->y0) * tw * 5;
-	job.out_pixel_stride = 5;
+	job.out = sc->out + (size_t)(j - tile->y0) * tw * FA_CH;
 	fr->k->resolve(&job);
 	return FLIPAA_OK;
 }
@@ -243,7 +242,17 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 			goto done;
 	}
 	for (j = 0; j < th; j++) {
-		memcpy(out + (size_t)j * out_stride, sc.out + (size_t)j * tw * 5, (size_t)tw * 5 * sizeof(float));
+		/* r, g, b, filter (not carried: 0), transmit */
+		const float *s = sc.out + (size_t)j * tw * FA_CH;
+		float *o = out + (size_t)j * out_stride;
+		int p;
+		for (p = 0; p < tw; p++, s += FA_CH, o += 5) {
+			o[0] = s[0];
+			o[1] = s[1];
+			o[2] = s[2];
+			o[3] = 0.0f;
+			o[4] = s[FA_CH_TRANSMIT];
+		}
 		if (counts)
 			memcpy(counts + (size_t)j * counts_stride, sc.counts + (size_t)j * tw, (size_t)tw);
 	}

@@ -194,7 +194,7 @@ void fa_expand_sample(const flipaa_frame *fr, fa_sample *s, const fa_stored *st)
 void fa_fill_sample(const flipaa_frame *fr, fa_sample *s, const fa_packet *p, int l)
 {
 	fa_stored st;
-	st.c[0] = p->r[l]; st.c[1] = p->g[l]; st.c[2] = p->b[l]; st.c[3] = p->f[l]; st.c[4] = p->t[l];
+	fa_store_colour(&st, p, l);
 	fa_expand_sample(fr, s, &st);
 }
 
@@ -296,7 +296,7 @@ flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_
 					if (!p.valid[l])
 						continue;
 					s = &st->s[idx[l]];
-					s->c[0] = p.r[l]; s->c[1] = p.g[l]; s->c[2] = p.b[l]; s->c[3] = p.f[l]; s->c[4] = p.t[l];
+					fa_store_colour(s, &p, l);
 					if (st->aux)
 						fa_fill_aux(&st->aux[idx[l]], &hit, l);
 					if (fa_stored_bad(s))

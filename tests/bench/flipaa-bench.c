@@ -154,8 +154,8 @@ static void kernel_only(const kernel_set *ks, int k, int runs, double *grad_mps,
 	enum { N = 1024, REPS = 2000 };
 	uint16_t *e = (uint16_t *)malloc(16 * N * sizeof *e);
 	uint32_t *gmax = (uint32_t *)malloc(N * sizeof *gmax), *gsum = (uint32_t *)malloc(N * sizeof *gsum);
-	float *c = (float *)malloc(20 * N * sizeof *c), *rsum = (float *)malloc(6 * N * sizeof *rsum);
-	float *out = (float *)malloc(5 * N * sizeof *out), *pw = (float *)malloc(N * sizeof *pw);
+	float *c = (float *)malloc(4 * FA_CH * N * sizeof *c), *rsum = (float *)malloc((FA_CH + 1) * N * sizeof *rsum);
+	float *out = (float *)malloc(FA_CH * N * sizeof *out), *pw = (float *)malloc(N * sizeof *pw);
 	double tg[32], tr[32];
 	int i, r, rep;
 	fa_grad_job gj;
@@ -169,17 +169,16 @@ static void kernel_only(const kernel_set *ks, int k, int runs, double *grad_mps,
 		seed = seed * 1664525u + 1013904223u;
 		e[i] = (uint16_t)(seed >> 16);
 	}
-	for (i = 0; i < 20 * N; i++)
+	for (i = 0; i < 4 * FA_CH * N; i++)
 		c[i] = (float)(i % 97) / 97.0f;
-	for (i = 0; i < 5 * N; i++)
+	for (i = 0; i < FA_CH * N; i++)
 		rsum[i] = (i % 5 == 0) ? 1.5f : 0.0f;
 	for (i = 0; i < N; i++) {
-		rsum[5 * N + i] = (float)(k + (i % 3 == 0 ? 4 : 0));
+		rsum[FA_CH * N + i] = (float)(k + (i % 3 == 0 ? 4 : 0));
 		pw[i] = i % 3 == 0 ? 0.5f : 1.0f;
 	}
 	gj.n = N; gj.k = k; gj.stride = N; gj.e = e; gj.gmax = gmax; gj.gsum = gsum;
-	rj.n = N; rj.k = k; rj.stride = N; rj.c = c; rj.rsum = rsum; rj.count = rsum + 5 * N; rj.pw = pw; rj.out = out;
-	rj.out_pixel_stride = 5;
+	rj.n = N; rj.k = k; rj.stride = N; rj.c = c; rj.rsum = rsum; rj.count = rsum + FA_CH * N; rj.pw = pw; rj.out = out;
 	if (runs > 32)
 		runs = 32;
 	for (r = 0; r < runs; r++) {

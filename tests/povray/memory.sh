@@ -3,8 +3,8 @@
 # threshold modes) against +AM0 and +AM2 on the flat scene, at 1920x1080 and
 # 4096x4096 (MEMORY_SIZES overrides the list).  `make check-memory` prints
 # the table and holds +AM4 to the bound flipaa.h states: over +AM0's peak,
-# +AM4 may add its frame store (FLIPTRI, the default presets' pattern: 26
-# bytes per pixel in frame mode, 20 per unique sample and one decision byte
+# +AM4 may add its frame store (FLIPTRI, the default presets' pattern: 21
+# bytes per pixel in frame mode, 16 per unique sample and one decision byte
 # per pixel; none in the one-pass fixed mode) plus SLACK_MB for what is not
 # per pixel of the frame (the encoding table, under 1 MB, the per-thread
 # tile scratch, about 22 bytes per pixel of a 32x32 render block and 150 per
@@ -15,7 +15,7 @@ require_patched
 [ -x /usr/bin/time ] || skip "GNU time (/usr/bin/time) is not installed"
 
 scene=$top_srcdir/povray-scenes/own/flat.pov
-STORE_BYTES_PER_PIXEL=26
+STORE_BYTES_PER_PIXEL=21
 SLACK_MB=16
 
 printf '%-10s %-22s %12s %8s %12s\n' size method "peak RSS MB" "x +AM0" "bound MB"

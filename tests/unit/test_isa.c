@@ -53,7 +53,7 @@ static void kernel_level(const fa_kernels *ref, const fa_kernels *k)
 			for (kk = 3; kk <= 4; kk++) {
 				uint16_t e[16 * 40];
 				uint32_t g1[40], s1[40], g2[40], s2[40];
-				float c[20 * 40], rs[5 * 40], cnt[40], pw[40], o1[40 * 5], o2[40 * 5];
+				float c[4 * FA_CH * 40], rs[FA_CH * 40], cnt[40], pw[40], o1[40 * FA_CH], o2[40 * FA_CH];
 				fa_resolve_job rj;
 				int q;
 				for (q = 0; q < 16 * 40; q++)
@@ -68,16 +68,15 @@ static void kernel_level(const fa_kernels *ref, const fa_kernels *k)
 						tu_failures++;
 					}
 				}
-				for (q = 0; q < 20 * 40; q++)
+				for (q = 0; q < 4 * FA_CH * 40; q++)
 					c[q] = paint_float();
-				for (q = 0; q < 5 * 40; q++)
+				for (q = 0; q < FA_CH * 40; q++)
 					rs[q] = paint_float();
 				for (q = 0; q < 40; q++) {
 					cnt[q] = (float)(next_u32() % 24);
 					pw[q] = (next_u32() & 1) ? 1.0f : (float)(next_u32() % 5) * 0.25f;
 				}
 				rj.n = n; rj.k = kk; rj.stride = 40; rj.c = c; rj.rsum = rs; rj.count = cnt; rj.pw = pw;
-				rj.out_pixel_stride = 5;
 				memset(o1, 0x5a, sizeof o1);
 				memset(o2, 0x5a, sizeof o2);
 				rj.out = o1;
