@@ -18,7 +18,7 @@ const char *flipaa_status_string(flipaa_status status)
 	case FLIPAA_OK:              return "no error";
 	case FLIPAA_ERROR_NULL:      return "a required pointer argument is NULL";
 	case FLIPAA_ERROR_SIZE:      return "image width and height must be 1..65536";
-	case FLIPAA_ERROR_RECT:      return "rectangle is empty or not inside the image/window";
+	case FLIPAA_ERROR_RECT:      return "rectangle is empty, not inside the image/window, or over rows already rendered";
 	case FLIPAA_ERROR_PRESET:    return "unknown preset";
 	case FLIPAA_ERROR_THRESHOLD: return "threshold settings out of range (threshold, floor, cap, mean 0..4; scales >0..1000; primary weight 0..1; no NaN)";
 	case FLIPAA_ERROR_GAMMA:     return "gamma must be 0.1..10";

@@ -98,6 +98,12 @@
  *      FLIPTRI   1.25 samples/pixel -> 21 bytes per pixel
  *      FLIPQUAD  2.00 samples/pixel -> 33 bytes per pixel
  * (plus one line of samples along the window's right and bottom edge).
+ * The whole store lives through pass 1.  In pass 2 (on Linux, with the
+ * library's own allocator) the store's pages that no row still to render
+ * reads are given back to the system (madvise) as the rows before the first
+ * unfinished one complete, so a render from the top down holds a shrinking
+ * store beside the renderer's growing image; a tile over rows already
+ * rendered in full is refused (FLIPAA_ERROR_RECT) instead of reading them.
  * Every frame with a gamma other than 1 also keeps its encoding table
  * (under 1 MB, every mode).
  * The first-hit signals (FLIPAA_FLAGS_SIGNALS) add FLIPAA_SIGNAL_BYTES (8)
@@ -165,7 +171,8 @@ typedef enum flipaa_status {
 	FLIPAA_OK              = 0,
 	FLIPAA_ERROR_NULL      = 1,  /* a required pointer argument is NULL */
 	FLIPAA_ERROR_SIZE      = 2,  /* width/height outside 1..FLIPAA_MAX_DIM */
-	FLIPAA_ERROR_RECT      = 3,  /* window/tile empty or outside the image */
+	FLIPAA_ERROR_RECT      = 3,  /* window/tile empty or outside the image, or
+	                                (FRAME mode) a tile over rows already rendered */
 	FLIPAA_ERROR_PRESET    = 4,  /* unknown preset (value or name) */
 	FLIPAA_ERROR_THRESHOLD = 5,  /* threshold_scale, escalate_scale, threshold_floor,
 	                                threshold_cap, threshold_fixed or primary_weight

@@ -302,6 +302,19 @@ struct flipaa_frame {
 	                             (fa_grad_bucket), the FA_DECIDE_* bits after
 	                             flipaa_frame_finish_presample */
 	int presample_done;
+	/* FRAME mode's render pass gives the store's pages back to the system
+	 * as soon as no tile left to render reads them (frame.c,
+	 * fa_rows_rendered), so the store shrinks while the renderer's image
+	 * grows: rows_left[r] is the number of pixels of window row r not yet
+	 * rendered, rows_done the rows before the first with some left; only
+	 * the thread holding release_busy advances it.  released[c] is the
+	 * store index (FA_CLASSES: the decision row) up to which class c is
+	 * given back.  NULL rows_left: nothing is given back (one-pass modes,
+	 * a caller's allocator, no madvise). */
+	atomic_int *rows_left;
+	atomic_int rows_done;
+	atomic_flag release_busy;
+	size_t released[FA_CLASSES + 1];
 	int threshold_known;
 	double threshold;         /* gradient units */
 	uint64_t refine_above;    /* integer units: refine when a gradient exceeds it */
@@ -321,6 +334,9 @@ struct flipaa_frame {
 /* frame.c: the frame's allocator (cfg->allocator or malloc) */
 void *fa_alloc(const flipaa_config *cfg, size_t size);
 void fa_free(const flipaa_config *cfg, void *p);
+/* frame.c: FRAME mode's render pass rendered the pixels of tile; gives back
+ * the store's pages that no row still to render reads. */
+void fa_rows_rendered(flipaa_frame *f, const flipaa_rect *tile);
 
 /* ---- trace.c: packets to the caller and the samples they bring back ------ */
 /* The four lanes' first-hit signals of a primary packet. */

@@ -1,15 +1,24 @@
 /*
  * frame.c - a frame's life: the allocator, creation and the threshold,
- * pass 1 of FRAME mode (presample) and its reduction to the threshold.
+ * pass 1 of FRAME mode (presample) and its reduction to the threshold, and
+ * the store given back as pass 2 renders it.
  *
  * Copyright (C) 2026 the flipaa authors.
  * SPDX-License-Identifier: AGPL-3.0-or-later
  */
+#define _DEFAULT_SOURCE 1 /* madvise and sysconf beside -std=c11 */
 #include "flipaa_impl.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__linux__)
+/* Linux: MADV_DONTNEED frees a private anonymous page at once (it reads
+ * as zeros if touched again, which the render pass never does) */
+#include <sys/mman.h>
+#include <unistd.h>
+#define FA_GIVE_BACK 1
+#endif
 
 /* ------------------------------------------------------------------------- */
 /* Memory                                                                    */
@@ -57,6 +66,105 @@ static void set_threshold(flipaa_frame *f, double t)
 	f->refine_above = (uint64_t)floor(t * FA_ENC_ONE + 0.5);
 	f->escalate_above = (uint64_t)floor(escalate * FA_ENC_ONE + 0.5);
 	f->threshold_known = 1;
+}
+
+/* ------------------------------------------------------------------------- */
+/* The store given back as the render pass goes                              */
+/* ------------------------------------------------------------------------- */
+/* Only the frame's own malloc'd store is given back (a caller's allocator
+ * may not hand out pages that can be); a frame without rows_left keeps its
+ * store whole, which changes no pixel. */
+static void release_init(flipaa_frame *f)
+{
+#if FA_GIVE_BACK
+	int r, rows = f->win.y1 - f->win.y0;
+	if (f->cfg.allocator.alloc)
+		return;
+	f->rows_left = (atomic_int *)malloc((size_t)rows * sizeof *f->rows_left);
+	if (!f->rows_left)
+		return;
+	for (r = 0; r < rows; r++)
+		atomic_init(&f->rows_left[r], f->win.x1 - f->win.x0);
+	atomic_init(&f->rows_done, 0);
+	atomic_flag_clear(&f->release_busy);
+#else
+	(void)f;
+#endif
+}
+
+#if FA_GIVE_BACK
+/* Give back the whole pages inside [lo, hi). */
+static void give_back(const void *lo, const void *hi)
+{
+	const uintptr_t page = (uintptr_t)sysconf(_SC_PAGESIZE);
+	uintptr_t a = ((uintptr_t)lo + page - 1) & ~(page - 1), b = (uintptr_t)hi & ~(page - 1);
+	if (b > a)
+		(void)madvise((void *)a, (size_t)(b - a), MADV_DONTNEED);
+}
+
+/* Give back what window row y (the first not fully rendered) and every row
+ * after it do not read: per class, the indices below the lowest that row
+ * reads (every class is kept in image rows, so later rows read higher
+ * ones), and the decision rows above it.  The lowest index of a class in a
+ * row is at one of its first two pixels (the patterns are mirrored by
+ * parity); rows y and y + 1 together have every class their pattern has. */
+static void give_back_before(flipaa_frame *f, int y)
+{
+	const fa_store *st = &f->store;
+	size_t need[FA_CLASSES];
+	int c, dx, dy;
+	for (c = 0; c < FA_CLASSES; c++)
+		need[c] = SIZE_MAX;
+	for (dy = 0; dy < 2 && y + dy < f->win.y1; dy++)
+		for (dx = 0; dx < 2 && f->win.x0 + dx < f->win.x1; dx++) {
+			fa_ref refs[4];
+			int k = fa_pixel_refs(f->cfg.primary, f->win.x0 + dx, y + dy, refs), s;
+			for (s = 0; s < k; s++) {
+				size_t i = fa_store_index(st, &refs[s]);
+				if (i < need[refs[s].cls])
+					need[refs[s].cls] = i;
+			}
+		}
+	for (c = 0; c < FA_CLASSES; c++) {
+		size_t from = f->released[c] > st->cls[c].base ? f->released[c] : st->cls[c].base;
+		if (need[c] == SIZE_MAX || need[c] <= from)
+			continue;
+		give_back(st->s + from, st->s + need[c]);
+		f->released[c] = need[c];
+	}
+	{
+		size_t row = (size_t)(f->win.x1 - f->win.x0), upto = (size_t)(y - f->win.y0) * row;
+		if (upto > f->released[FA_CLASSES]) {
+			give_back(f->decision + f->released[FA_CLASSES], f->decision + upto);
+			f->released[FA_CLASSES] = upto;
+		}
+	}
+}
+#endif
+
+void fa_rows_rendered(flipaa_frame *f, const flipaa_rect *tile)
+{
+#if FA_GIVE_BACK
+	int j, done, rows = f->win.y1 - f->win.y0, tw = tile->x1 - tile->x0;
+	if (!f->rows_left)
+		return;
+	for (j = tile->y0; j < tile->y1; j++)
+		atomic_fetch_sub(&f->rows_left[j - f->win.y0], tw);
+	/* one thread at a time advances; one that finds it busy leaves its
+	 * rows to the next call (or to the frame's end) */
+	if (atomic_flag_test_and_set(&f->release_busy))
+		return;
+	done = atomic_load(&f->rows_done);
+	while (done < rows && atomic_load(&f->rows_left[done]) == 0)
+		done++;
+	if (done > atomic_load(&f->rows_done) && done < rows)
+		give_back_before(f, f->win.y0 + done);
+	atomic_store(&f->rows_done, done);
+	atomic_flag_clear(&f->release_busy);
+#else
+	(void)f;
+	(void)tile;
+#endif
 }
 
 flipaa_status flipaa_frame_create(const flipaa_config *cfg, int width, int height,
@@ -120,6 +228,7 @@ flipaa_status flipaa_frame_create(const flipaa_config *cfg, int width, int heigh
 		}
 		memset(f->store.s, 0, samples + pixels);
 		f->decision = (uint8_t *)f->store.s + samples;
+		release_init(f);
 		if (fa_signals_on(cfg)) {
 			/* count * sizeof(fa_aux) < count * sizeof(fa_stored): no overflow */
 			f->store.aux = (fa_aux *)fa_alloc(cfg, f->store.count * sizeof(fa_aux));
@@ -149,6 +258,7 @@ void flipaa_frame_destroy(flipaa_frame *frame)
 		return;
 	cfg = frame->cfg;
 	fa_free(&cfg, frame->store.s);
+	free(frame->rows_left);
 	fa_encoder_free(&cfg, &frame->enc);
 	fa_free(&cfg, frame->store.aux);
 	fa_free(&cfg, frame);

@@ -175,6 +175,10 @@ static flipaa_status check_tile_call(const flipaa_frame *frame, const flipaa_rec
 		return FLIPAA_ERROR_STRIDE;
 	if (frame->cfg.threshold_mode == FLIPAA_THRESHOLD_FRAME && !frame->presample_done)
 		return FLIPAA_ERROR_STATE;
+	/* a tile over window rows rendered in full overlaps an earlier tile,
+	 * and their store rows may be given back already (fa_rows_rendered) */
+	if (frame->rows_left && tile->y0 - frame->win.y0 < atomic_load(&frame->rows_done))
+		return FLIPAA_ERROR_RECT;
 	return FLIPAA_OK;
 }
 
@@ -260,6 +264,8 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 	if (pl.one_pass) {
 		atomic_fetch_add(&frame->grad_sum, gsum);
 		atomic_fetch_add(&frame->grad_count, gcount);
+	} else {
+		fa_rows_rendered(frame, tile);
 	}
 
 done:

@@ -3,7 +3,9 @@
 # threshold modes) against +AM0 and +AM2 on the flat scene, at 1920x1080 and
 # 4096x4096 (MEMORY_SIZES overrides the list).  `make check-memory` prints
 # the table and holds +AM4 to the bound flipaa.h states: over +AM0's peak,
-# +AM4 may add its frame store (FLIPTRI, the default presets' pattern: 21
+# +AM4 may add at most its whole frame store (it gives the store back as the
+# render pass goes, so the peak is lower: the presample's whole store or
+# the render's shrinking store beside POV-Ray's growing image) (FLIPTRI, the default presets' pattern: 21
 # bytes per pixel in frame mode, 16 per unique sample and one decision byte
 # per pixel; none in the one-pass fixed mode) plus SLACK_MB for what is not
 # per pixel of the frame (the encoding table, under 1 MB, the per-thread

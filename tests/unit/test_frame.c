@@ -172,6 +172,58 @@ static void tiling_independence(void)
 		}
 }
 
+/* ---- the store given back during the render pass ----------------------- */
+/* Frame mode's render pass gives back the store pages no row still to
+ * render reads (frame.c).  A frame wide enough for whole pages per store
+ * row, rendered top-down in tiles of several sizes and threads, must give
+ * the image of one tile (which gives nothing back before its end); a tile
+ * over rows already rendered is refused instead of reading given-back
+ * pages. */
+static void store_given_back(void)
+{
+	static const int tiles[][4] = { /* tw, th, threads, reverse */
+		{ 32, 32, 1, 0 }, { 600, 1, 1, 0 }, { 64, 16, 2, 0 }, { 7, 5, 2, 0 }, { 48, 24, 2, 1 }
+	};
+	const int w = 600, h = 90;
+	tu_scene sc = { 1, 5.0 };
+	int preset, t;
+	for (preset = 0; preset < FLIPAA_PRESET_COUNT; preset++) {
+		flipaa_config cfg;
+		float *ref = malloc((size_t)w * h * 5 * sizeof(float));
+		float *img = malloc((size_t)w * h * 5 * sizeof(float));
+		uint8_t *rc = malloc((size_t)w * h), *cc = malloc((size_t)w * h);
+		double thr0, mean0;
+		flipaa_config_preset(&cfg, (flipaa_preset)preset);
+		cfg.jitter = 0.5;
+		render_threads(&cfg, w, h, w, h, 1, 0, &sc, ref, rc, &thr0, &mean0);
+		for (t = 0; t < 5; t++) {
+			double thr, mean;
+			render_threads(&cfg, w, h, tiles[t][0], tiles[t][1], tiles[t][2], tiles[t][3], &sc, img, cc, &thr, &mean);
+			if (memcmp(ref, img, (size_t)w * h * 5 * sizeof(float)) || memcmp(rc, cc, (size_t)w * h)) {
+				fprintf(stderr, "preset %d: %dx%d tiles on %d threads, store given back: image differs\n",
+				        preset, tiles[t][0], tiles[t][1], tiles[t][2]);
+				tu_failures++;
+			}
+		}
+		free(ref); free(img); free(rc); free(cc);
+	}
+	{
+		flipaa_config cfg;
+		flipaa_frame *f;
+		flipaa_rect all = { 0, 0, w, h }, top = { 0, 0, w, 20 }, again = { 8, 4, 16, 12 }, next = { 0, 20, w, 40 };
+		float *img = malloc((size_t)w * h * 5 * sizeof(float));
+		flipaa_config_preset(&cfg, FLIPAA_PRESET_FAST);
+		CHECK_STATUS(flipaa_frame_create(&cfg, w, h, NULL, &f), FLIPAA_OK);
+		CHECK_STATUS(flipaa_presample(f, &all, tu_trace, &sc, NULL), FLIPAA_OK);
+		CHECK_STATUS(flipaa_frame_finish_presample(f), FLIPAA_OK);
+		CHECK_STATUS(flipaa_render_tile(f, &top, tu_trace, &sc, img, (size_t)w * 5, NULL, 0, NULL), FLIPAA_OK);
+		CHECK_STATUS(flipaa_render_tile(f, &again, tu_trace, &sc, img, (size_t)w * 5, NULL, 0, NULL), FLIPAA_ERROR_RECT);
+		CHECK_STATUS(flipaa_render_tile(f, &next, tu_trace, &sc, img, (size_t)w * 5, NULL, 0, NULL), FLIPAA_OK);
+		flipaa_frame_destroy(f);
+		free(img);
+	}
+}
+
 /* ---- partial renders: a window of the image gives the same pixels ------- */
 static void partial_renders(void)
 {
@@ -910,6 +962,7 @@ int main(void)
 	traced_once();
 	tiling_independence();
 	partial_renders();
+	store_given_back();
 	thresholds();
 	nonfinite();
 	hot_pixel_frame();
