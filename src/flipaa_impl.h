@@ -15,6 +15,9 @@
 #include <stdatomic.h>
 #include <stddef.h>
 #include <stdint.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 /* Fixed-point scale of encoded channels: 0..1 becomes 0..FA_ENC_ONE, so a
  * gradient of 1 (gradient units) is FA_ENC_ONE integer units. */
@@ -125,13 +128,32 @@ double fa_jitter_hash(int i, int j, int level, int s, int axis);
 /* The gradient between two encoded colours (r, g, b, t) in integer units,
  * |dr| + |dg| + |db| + |dt| (POV-Ray's own colour distance; t is 0 without
  * transmit): the specification every kernel follows. */
-static inline uint32_t fa_gradient(const uint16_t a[4], const uint16_t b[4])
+static inline uint32_t fa_gradient_scalar(const uint16_t a[4], const uint16_t b[4])
 {
 	uint32_t g = 0;
 	int ch;
 	for (ch = 0; ch < 4; ch++)
 		g += (uint32_t)(a[ch] > b[ch] ? a[ch] - b[ch] : b[ch] - a[ch]);
 	return g;
+}
+/* The same sum in one register where SSE2 is there (every x86-64): the
+ * refinement's pair searches call it millions of times a frame, and it is
+ * a third of their instructions in scalar form.  test_isa holds it to the
+ * scalar form. */
+static inline uint32_t fa_gradient(const uint16_t a[4], const uint16_t b[4])
+{
+#if defined(__SSE2__)
+	__m128i x = _mm_loadl_epi64((const __m128i *)(const void *)a);
+	__m128i y = _mm_loadl_epi64((const __m128i *)(const void *)b);
+	/* |x - y| per lane: one of the two saturating differences is 0 */
+	__m128i d = _mm_or_si128(_mm_subs_epu16(x, y), _mm_subs_epu16(y, x));
+	d = _mm_unpacklo_epi16(d, _mm_setzero_si128());
+	d = _mm_add_epi32(d, _mm_shuffle_epi32(d, 0x4e)); /* lanes 0+2, 1+3 */
+	d = _mm_add_epi32(d, _mm_shuffle_epi32(d, 0xb1)); /* all four */
+	return (uint32_t)_mm_cvtsi128_si32(d);
+#else
+	return fa_gradient_scalar(a, b);
+#endif
 }
 
 /* ---- per-ISA kernels --------------------------------------------------- */

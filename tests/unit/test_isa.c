@@ -142,11 +142,32 @@ static void frame_level(flipaa_isa isa)
 		}
 }
 
+/* fa_gradient (SSE2 where there is SSE2) against its scalar form, on
+ * random colours with many 0 and 65535 channels (the extremes of the
+ * saturating differences and of the widened sum) */
+static void pair_gradient(void)
+{
+	int trial, ch;
+	uint64_t wrong = 0;
+	for (trial = 0; trial < 1000000; trial++) {
+		uint16_t a[4], b[4];
+		for (ch = 0; ch < 4; ch++) {
+			a[ch] = paint_u16();
+			b[ch] = paint_u16();
+		}
+		if (fa_gradient(a, b) != fa_gradient_scalar(a, b) && wrong++ < 5)
+			fprintf(stderr, "fa_gradient %u, scalar %u for %u %u %u %u / %u %u %u %u\n", fa_gradient(a, b),
+			        fa_gradient_scalar(a, b), a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]);
+	}
+	CHECK(wrong == 0);
+}
+
 int main(void)
 {
 	const fa_kernels *ref = fa_select_kernels(FLIPAA_ISA_SCALAR);
 	int isa, tested = 0;
 	CHECK(ref && ref->isa == FLIPAA_ISA_SCALAR);
+	pair_gradient();
 	for (isa = FLIPAA_ISA_SSE2; isa <= FLIPAA_ISA_SSE41; isa++) {
 		const fa_kernels *k = fa_select_kernels((flipaa_isa)isa);
 		if (!k) {
