@@ -32,7 +32,7 @@ static void encode_slot(const flipaa_frame *fr, const fa_store *st, const size_t
 	size_t last = SIZE_MAX;
 	uint16_t v[4] = { 0, 0, 0, 0 };
 	uint8_t b = 0;
-	int p, ch;
+	int p;
 	for (p = 0; p < n; p++) {
 		if (idx[p] != last) {
 			const fa_stored *smp = &st->s[idx[p]];
@@ -43,8 +43,10 @@ static void encode_slot(const flipaa_frame *fr, const fa_store *st, const size_t
 			else
 				fa_encode_stored(fr, smp, v);
 		}
-		for (ch = 0; ch < 4; ch++)
-			e[(size_t)ch * n + p] = v[ch];
+		e[p] = v[0];
+		e[(size_t)n + p] = v[1];
+		e[(size_t)2 * n + p] = v[2];
+		e[(size_t)3 * n + p] = v[3];
 		sbad[p] = b;
 	}
 }

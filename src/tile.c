@@ -10,6 +10,8 @@
 
 #include <string.h>
 
+_Static_assert(FA_CH == 4, "gather_row writes r, g, b and transmit by hand");
+
 /* The pixels a tile call reads beyond its own. */
 typedef struct fa_tile_plan {
 	flipaa_rect tile;
@@ -45,21 +47,21 @@ static void plan_tile(const flipaa_frame *fr, const flipaa_rect *tile, fa_tile_p
 static int gather_row(const flipaa_frame *fr, const fa_store *st, int x0, int j, int tw, fa_scratch *sc)
 {
 	size_t *idx = sc->prim_idx;
-	int k = fa_row_indices(fr->cfg.primary, st, x0, j, tw, idx), s, p, ch;
+	int k = fa_row_indices(fr->cfg.primary, st, x0, j, tw, idx), s, p;
 	for (p = 0; p < tw; p++)
 		sc->count[p] = 0.0f;
 	for (s = 0; s < k; s++) {
-		float *c = sc->prim_colour + (size_t)s * FA_CH * tw;
+		/* the slot's four channel rows, written out */
+		float *c0 = sc->prim_colour + (size_t)s * FA_CH * tw, *c1 = c0 + tw, *c2 = c1 + tw, *c3 = c2 + tw;
+		const size_t *ix = idx + (size_t)s * tw;
 		for (p = 0; p < tw; p++) {
-			const fa_stored *smp = &st->s[idx[(size_t)s * tw + p]];
-			if (fa_stored_bad(smp)) {
-				for (ch = 0; ch < FA_CH; ch++)
-					c[(size_t)ch * tw + p] = 0.0f;
-				continue;
-			}
-			for (ch = 0; ch < FA_CH; ch++)
-				c[(size_t)ch * tw + p] = smp->c[ch];
-			sc->count[p] += 1.0f;
+			const fa_stored *smp = &st->s[ix[p]];
+			int ok = !fa_stored_bad(smp);
+			c0[p] = ok ? smp->c[0] : 0.0f;
+			c1[p] = ok ? smp->c[1] : 0.0f;
+			c2[p] = ok ? smp->c[2] : 0.0f;
+			c3[p] = ok ? smp->c[3] : 0.0f;
+			sc->count[p] += ok ? 1.0f : 0.0f;
 		}
 	}
 	return k;
