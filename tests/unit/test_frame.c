@@ -139,36 +139,46 @@ static void render_threads(const flipaa_config *cfg, int w, int h, int tw, int t
 	flipaa_frame_destroy(jb.f);
 }
 
+/* Render cfg's frame with tiles[0] (the reference), then with each other
+ * tiling: images, counts, threshold and mean must not change. */
+static void compare_tilings(const flipaa_config *cfg, int w, int h, const int (*tiles)[4], int ntiles,
+                            tu_scene *sc, const char *what)
+{
+	float *ref = malloc((size_t)w * h * 5 * sizeof(float));
+	float *img = malloc((size_t)w * h * 5 * sizeof(float));
+	uint8_t *rc = malloc((size_t)w * h), *cc = malloc((size_t)w * h);
+	double thr0, mean0;
+	int t;
+	render_threads(cfg, w, h, tiles[0][0], tiles[0][1], tiles[0][2], tiles[0][3], sc, ref, rc, &thr0, &mean0);
+	for (t = 1; t < ntiles; t++) {
+		double thr, mean;
+		render_threads(cfg, w, h, tiles[t][0], tiles[t][1], tiles[t][2], tiles[t][3], sc, img, cc, &thr, &mean);
+		if (memcmp(ref, img, (size_t)w * h * 5 * sizeof(float)) || memcmp(rc, cc, (size_t)w * h) ||
+		    memcmp(&thr, &thr0, sizeof thr) || memcmp(&mean, &mean0, sizeof mean)) {
+			fprintf(stderr, "%s: tiles %dx%d on %d threads differ from %dx%d\n", what, tiles[t][0],
+			        tiles[t][1], tiles[t][2], tiles[0][0], tiles[0][1]);
+			tu_failures++;
+		}
+	}
+	free(ref); free(img); free(rc); free(cc);
+}
+
 static void tiling_independence(void)
 {
 	static const int tiles[][4] = { /* tw, th, threads, reverse */
 		{ 64, 64, 1, 0 }, { 8, 8, 2, 0 }, { 16, 16, 4, 1 }, { 5, 7, 3, 0 }, { 1, 3, 2, 1 }, { 32, 32, 2, 1 }
 	};
-	const int w = 61, h = 47;
-	int preset, mode, t;
+	int preset, mode;
 	tu_scene sc = { 1, 5.0 };
 	for (preset = 0; preset < FLIPAA_PRESET_COUNT; preset++)
 		for (mode = 0; mode < 3; mode++) {
 			flipaa_config cfg;
-			float *ref = malloc((size_t)w * h * 5 * sizeof(float));
-			float *img = malloc((size_t)w * h * 5 * sizeof(float));
-			uint8_t *rc = malloc((size_t)w * h), *cc = malloc((size_t)w * h);
-			double thr0, mean0;
+			char what[64];
 			flipaa_config_preset(&cfg, (flipaa_preset)preset);
 			cfg.threshold_mode = (flipaa_threshold_mode)mode;
 			cfg.jitter = 0.5;
-			render_threads(&cfg, w, h, tiles[0][0], tiles[0][1], tiles[0][2], tiles[0][3], &sc, ref, rc, &thr0, &mean0);
-			for (t = 1; t < 6; t++) {
-				double thr, mean;
-				render_threads(&cfg, w, h, tiles[t][0], tiles[t][1], tiles[t][2], tiles[t][3], &sc, img, cc, &thr, &mean);
-				if (memcmp(ref, img, (size_t)w * h * 5 * sizeof(float)) || memcmp(rc, cc, (size_t)w * h) ||
-				    memcmp(&thr, &thr0, sizeof thr) || memcmp(&mean, &mean0, sizeof mean)) {
-					fprintf(stderr, "preset %d mode %d: tiles %dx%d on %d threads differ from one tile\n",
-					        preset, mode, tiles[t][0], tiles[t][1], tiles[t][2]);
-					tu_failures++;
-				}
-			}
-			free(ref); free(img); free(rc); free(cc);
+			snprintf(what, sizeof what, "preset %d mode %d", preset, mode);
+			compare_tilings(&cfg, 61, 47, tiles, 6, &sc, what);
 		}
 }
 
@@ -181,44 +191,32 @@ static void tiling_independence(void)
  * pages. */
 static void store_given_back(void)
 {
+	enum { W = 600, H = 90 };
 	static const int tiles[][4] = { /* tw, th, threads, reverse */
-		{ 32, 32, 1, 0 }, { 600, 1, 1, 0 }, { 64, 16, 2, 0 }, { 7, 5, 2, 0 }, { 48, 24, 2, 1 }
+		{ W, H, 1, 0 }, { 32, 32, 1, 0 }, { W, 1, 1, 0 }, { 64, 16, 2, 0 }, { 7, 5, 2, 0 }, { 48, 24, 2, 1 }
 	};
-	const int w = 600, h = 90;
 	tu_scene sc = { 1, 5.0 };
-	int preset, t;
+	int preset;
 	for (preset = 0; preset < FLIPAA_PRESET_COUNT; preset++) {
 		flipaa_config cfg;
-		float *ref = malloc((size_t)w * h * 5 * sizeof(float));
-		float *img = malloc((size_t)w * h * 5 * sizeof(float));
-		uint8_t *rc = malloc((size_t)w * h), *cc = malloc((size_t)w * h);
-		double thr0, mean0;
+		char what[64];
 		flipaa_config_preset(&cfg, (flipaa_preset)preset);
 		cfg.jitter = 0.5;
-		render_threads(&cfg, w, h, w, h, 1, 0, &sc, ref, rc, &thr0, &mean0);
-		for (t = 0; t < 5; t++) {
-			double thr, mean;
-			render_threads(&cfg, w, h, tiles[t][0], tiles[t][1], tiles[t][2], tiles[t][3], &sc, img, cc, &thr, &mean);
-			if (memcmp(ref, img, (size_t)w * h * 5 * sizeof(float)) || memcmp(rc, cc, (size_t)w * h)) {
-				fprintf(stderr, "preset %d: %dx%d tiles on %d threads, store given back: image differs\n",
-				        preset, tiles[t][0], tiles[t][1], tiles[t][2]);
-				tu_failures++;
-			}
-		}
-		free(ref); free(img); free(rc); free(cc);
+		snprintf(what, sizeof what, "preset %d, store given back", preset);
+		compare_tilings(&cfg, W, H, tiles, 6, &sc, what);
 	}
 	{
 		flipaa_config cfg;
 		flipaa_frame *f;
-		flipaa_rect all = { 0, 0, w, h }, top = { 0, 0, w, 20 }, again = { 8, 4, 16, 12 }, next = { 0, 20, w, 40 };
-		float *img = malloc((size_t)w * h * 5 * sizeof(float));
+		flipaa_rect all = { 0, 0, W, H }, top = { 0, 0, W, 20 }, again = { 8, 4, 16, 12 }, next = { 0, 20, W, 40 };
+		float *img = malloc((size_t)W * H * 5 * sizeof(float));
 		flipaa_config_preset(&cfg, FLIPAA_PRESET_FAST);
-		CHECK_STATUS(flipaa_frame_create(&cfg, w, h, NULL, &f), FLIPAA_OK);
+		CHECK_STATUS(flipaa_frame_create(&cfg, W, H, NULL, &f), FLIPAA_OK);
 		CHECK_STATUS(flipaa_presample(f, &all, tu_trace, &sc, NULL), FLIPAA_OK);
 		CHECK_STATUS(flipaa_frame_finish_presample(f), FLIPAA_OK);
-		CHECK_STATUS(flipaa_render_tile(f, &top, tu_trace, &sc, img, (size_t)w * 5, NULL, 0, NULL), FLIPAA_OK);
-		CHECK_STATUS(flipaa_render_tile(f, &again, tu_trace, &sc, img, (size_t)w * 5, NULL, 0, NULL), FLIPAA_ERROR_RECT);
-		CHECK_STATUS(flipaa_render_tile(f, &next, tu_trace, &sc, img, (size_t)w * 5, NULL, 0, NULL), FLIPAA_OK);
+		CHECK_STATUS(flipaa_render_tile(f, &top, tu_trace, &sc, img, (size_t)W * 5, NULL, 0, NULL), FLIPAA_OK);
+		CHECK_STATUS(flipaa_render_tile(f, &again, tu_trace, &sc, img, (size_t)W * 5, NULL, 0, NULL), FLIPAA_ERROR_RECT);
+		CHECK_STATUS(flipaa_render_tile(f, &next, tu_trace, &sc, img, (size_t)W * 5, NULL, 0, NULL), FLIPAA_OK);
 		flipaa_frame_destroy(f);
 		free(img);
 	}
