@@ -71,27 +71,37 @@ uint16_t fa_encode_powf(float c, float inv_gamma)
 	return (uint16_t)(e * (float)FA_ENC_ONE + 0.5f);
 }
 
-/* The smallest float in (0, 1) whose encoding is at least k (1.0 if none):
- * from a guess in double precision, walked to the exact boundary (a few
- * floats), by bisection if the guess is far off. */
-static uint32_t threshold_bits(uint32_t k, float ig)
+/* The smallest float in (0, 1) whose encoding is at least k (1.0 if none),
+ * walked to from the float whose bits are `guess` (a few floats), by
+ * bisection if the guess is far off.  enc is monotone, so that float is
+ * unique and the guess changes only the cost: an encoding the walk has
+ * computed is not computed again. */
+static uint32_t threshold_bits(uint32_t k, float ig, uint32_t u)
 {
 	const uint32_t one = 0x3f800000u;
-	double g = pow(((double)k - 0.5) / FA_ENC_ONE, 1.0 / (double)ig);
-	uint32_t u = g >= 1.0 ? one - 1 : (g <= 0.0 ? 1u : fa_bits_of((float)g)), lo, hi;
-	int steps;
+	uint32_t lo, hi;
+	int steps, known = 0;
+	uint16_t enc_u = 0;
 	if (u < 1) u = 1;
 	if (u >= one) u = one - 1;
 	for (steps = 0; steps < 64; steps++) {
 		/* invariant sought: enc(u) >= k and enc(u - 1) < k */
-		if (fa_encode_powf(fa_float_of(u), ig) >= k) {
-			if (u == 1 || fa_encode_powf(fa_float_of(u - 1), ig) < k)
+		uint16_t e = known ? enc_u : fa_encode_powf(fa_float_of(u), ig);
+		if (e >= k) {
+			uint16_t below;
+			if (u == 1)
+				return u;
+			below = fa_encode_powf(fa_float_of(u - 1), ig);
+			if (below < k)
 				return u;
 			u--;
+			known = 1;
+			enc_u = below;
 		} else {
 			if (u == one - 1)
 				return one;
 			u++;
+			known = 0;
 		}
 	}
 	/* bisection over (0, 1): lo fails, hi passes */
@@ -105,6 +115,24 @@ static uint32_t threshold_bits(uint32_t k, float ig)
 			lo = mid;
 	}
 	return hi;
+}
+
+/* A guess at threshold k.  From k = 8192 on, the straight line through
+ * thresholds k - 3 and k - 1: there the thresholds' bits are a smooth
+ * function of k and the line lands on or next to the threshold.  Below,
+ * where they lie far apart, the inverse in double precision.  (Gamma 2.5:
+ * 164 675 powf and 8 191 pow calls for the 65 535 thresholds, against
+ * 241 569 and 65 535 with the inverse everywhere and no memory of the
+ * walk.) */
+static uint32_t threshold_guess(const float *up, uint32_t k, float ig)
+{
+	if (k >= 8192) {
+		uint32_t a = fa_bits_of(up[k - 3]), b = fa_bits_of(up[k - 1]);
+		return b + (b - a + 1) / 2;
+	} else {
+		double g = pow(((double)k - 0.5) / FA_ENC_ONE, 1.0 / (double)ig);
+		return g >= 1.0 ? 0x3f800000u - 1 : (g <= 0.0 ? 1u : fa_bits_of((float)g));
+	}
 }
 
 flipaa_status fa_encoder_init(const flipaa_config *cfg, fa_encoder *en)
@@ -124,7 +152,7 @@ flipaa_status fa_encoder_init(const flipaa_config *cfg, fa_encoder *en)
 		return FLIPAA_ERROR_NOMEM;
 	en->up[0] = 0.0f;
 	for (k = 1; k <= FA_ENC_ONE; k++)
-		en->up[k] = fa_float_of(threshold_bits(k, ig));
+		en->up[k] = fa_float_of(threshold_bits(k, ig, threshold_guess(en->up, k, ig)));
 	en->up[FA_ENC_ONE + 1] = 2.0f;
 	/* per exponent, buckets no wider than the closest two thresholds in it,
 	 * so a bucket holds one at most and fa_encode takes one step; past a
