@@ -503,6 +503,11 @@ static flipaa_status fz_render_frame(fz_run *r)
 				int extra = c->extra[(y + win->y0) * c->W + x + win->x0];
 				for (ch = 0; ch < 5; ch++) {
 					FZ_CHECK(fz_fbits(px[ch]) != FZ_SENTINEL);
+					if (ch == 3) {
+						/* filter: the library does not carry it (flipaa.h) */
+						FZ_CHECK(px[ch] == 0.0f);
+						continue;
+					}
 					if (!c->wild) {
 						float tol = 1e-5f * fmaxf(fabsf(c->lo[ch]), fabsf(c->hi[ch])) + 1e-37f; /* + denormal rounding */
 						FZ_CHECK(isfinite(px[ch]));
