@@ -137,9 +137,9 @@ static inline uint32_t fa_gradient_scalar(const uint16_t a[4], const uint16_t b[
 	return g;
 }
 /* The same sum in one register where SSE2 is there (every x86-64): the
- * refinement's pair searches call it millions of times a frame, and it is
- * a third of their instructions in scalar form.  test_isa holds it to the
- * scalar form. */
+ * refinement's pair searches call it millions of times a frame (in scalar
+ * form it was 84 M of fa_edge_resolve's 159 M instructions on a 512x512
+ * 16-pixel checker).  test_isa holds it to the scalar form. */
 static inline uint32_t fa_gradient(const uint16_t a[4], const uint16_t b[4])
 {
 #if defined(__SSE2__)
@@ -300,7 +300,7 @@ static inline uint16_t fa_encode(const fa_encoder *en, float c)
 static inline int fa_stored_bad(const fa_stored *s)
 {
 	/* x - x is +0 for a finite x and NaN for an infinite or NaN one, so
-	 * one compare tests all five channels without a branch (every
+	 * one compare tests all four channels without a branch (every
 	 * gathered sample is tested; the library never builds with
 	 * -ffinite-math-only, which would fold x - x) */
 	float z = (s->c[0] - s->c[0]) + (s->c[1] - s->c[1]) + (s->c[2] - s->c[2]) + (s->c[3] - s->c[3]);
