@@ -330,9 +330,9 @@ struct flipaa_frame {
 	 * grows: rows_left[r] is the number of pixels of window row r not yet
 	 * rendered, rows_done the rows before the first with some left; only
 	 * the thread holding release_busy advances it.  released[c] is the
-	 * store index (FA_CLASSES: the decision row) up to which class c is
-	 * given back.  NULL rows_left: nothing is given back (one-pass modes,
-	 * a caller's allocator, no madvise). */
+	 * store index (from the class's base; FA_CLASSES: the decision index)
+	 * up to which class c is given back.  NULL rows_left: nothing is
+	 * given back (one-pass modes, a caller's allocator, no madvise). */
 	atomic_int *rows_left;
 	atomic_int rows_done;
 	atomic_flag release_busy;
@@ -395,7 +395,7 @@ static inline void fa_store_colour(fa_stored *s, const fa_packet *p, int l)
 	s->c[0] = p->r[l];
 	s->c[1] = p->g[l];
 	s->c[2] = p->b[l];
-	s->c[3] = p->t[l] + (p->f[l] - p->f[l]);
+	s->c[FA_CH_TRANSMIT] = p->t[l] + (p->f[l] - p->f[l]);
 }
 
 /* The same of a stored sample. */

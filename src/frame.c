@@ -85,6 +85,8 @@ static void release_init(flipaa_frame *f)
 		return;
 	for (r = 0; r < rows; r++)
 		atomic_init(&f->rows_left[r], f->win.x1 - f->win.x0);
+	for (r = 0; r < FA_CLASSES; r++)
+		f->released[r] = f->store.cls[r].base;
 	atomic_init(&f->rows_done, 0);
 	atomic_flag_clear(&f->release_busy);
 #else
@@ -126,10 +128,9 @@ static void give_back_before(flipaa_frame *f, int y)
 			}
 		}
 	for (c = 0; c < FA_CLASSES; c++) {
-		size_t from = f->released[c] > st->cls[c].base ? f->released[c] : st->cls[c].base;
-		if (need[c] == SIZE_MAX || need[c] <= from)
+		if (need[c] == SIZE_MAX || need[c] <= f->released[c])
 			continue;
-		give_back(st->s + from, st->s + need[c]);
+		give_back(st->s + f->released[c], st->s + need[c]);
 		f->released[c] = need[c];
 	}
 	{

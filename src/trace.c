@@ -130,8 +130,8 @@ static uint32_t threshold_guess(const float *up, uint32_t k, float ig)
 		uint32_t a = fa_bits_of(up[k - 3]), b = fa_bits_of(up[k - 1]);
 		return b + (b - a + 1) / 2;
 	} else {
-		double g = pow(((double)k - 0.5) / FA_ENC_ONE, 1.0 / (double)ig);
-		return g >= 1.0 ? 0x3f800000u - 1 : (g <= 0.0 ? 1u : fa_bits_of((float)g));
+		/* threshold_bits keeps the guess inside (0, 1) */
+		return fa_bits_of((float)pow(((double)k - 0.5) / FA_ENC_ONE, 1.0 / (double)ig));
 	}
 }
 
