@@ -195,6 +195,12 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 		 * 1.25 -> 1.29 (fast) (HACKING, "Noise and edges") */
 		if (preset == FLIPAA_PRESET_FAST || preset == FLIPAA_PRESET_HIGH)
 			cfg->flags |= FLIPAA_FLAG_EDGE;
+		/* fast and high: escalation also where a neighbour's primary
+		 * sample half a pixel outside differs (the slivers of dots, lights
+		 * and shadow edges that a refined pixel's own seven samples miss;
+		 * HACKING, "The halo") */
+		if (preset == FLIPAA_PRESET_FAST || preset == FLIPAA_PRESET_HIGH)
+			cfg->flags |= FLIPAA_FLAG_HALO;
 		/* the noise test on fast (as measured: without the reconstruction)
 		 * and tree; lost against both presets' curves, so in neither */
 		if (preset == FLIPAA_PRESET_FAST_NOISE || preset == FLIPAA_PRESET_TREE_NOISE)
@@ -206,9 +212,9 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 
 /* every flag a bit of its own (their sum is their OR), and all valid */
 _Static_assert(FLIPAA_FLAG_BLOCK2X2 + FLIPAA_FLAG_QUADRANTS + FLIPAA_FLAG_NOISE + FLIPAA_FLAG_EDGE +
-               FLIPAA_FLAG_OBJECT_EDGES + FLIPAA_FLAG_TEXTURE_GRADIENT == FLIPAA_FLAGS_ALL &&
+               FLIPAA_FLAG_OBJECT_EDGES + FLIPAA_FLAG_TEXTURE_GRADIENT + FLIPAA_FLAG_HALO == FLIPAA_FLAGS_ALL &&
                (FLIPAA_FLAG_BLOCK2X2 | FLIPAA_FLAG_QUADRANTS | FLIPAA_FLAG_NOISE | FLIPAA_FLAG_EDGE |
-                FLIPAA_FLAG_OBJECT_EDGES | FLIPAA_FLAG_TEXTURE_GRADIENT) == FLIPAA_FLAGS_ALL,
+                FLIPAA_FLAG_OBJECT_EDGES | FLIPAA_FLAG_TEXTURE_GRADIENT | FLIPAA_FLAG_HALO) == FLIPAA_FLAGS_ALL,
                "two FLIPAA_FLAG_* share a bit, or FLIPAA_FLAGS_ALL misses one");
 
 flipaa_status flipaa_config_check(const flipaa_config *cfg)

@@ -272,8 +272,26 @@ typedef enum flipaa_threshold_mode {
                                       frame mean is taken on these gradients.
                                       The callback reports an object id and
                                       the pigment intensity per primary ray */
+#define FLIPAA_FLAG_HALO      0x80u /* FLIPTRI with RGSS-4 / N-rooks escalation:
+                                      a refined pixel also escalates where a
+                                      neighbour's primary sample half a pixel
+                                      outside it (next to its own edge
+                                      samples, on the same lines) differs
+                                      from its nearest sample by more than
+                                      the escalation threshold: per quadrant
+                                      (that sample's) with
+                                      FLIPAA_FLAG_QUADRANTS, else the whole
+                                      pixel.  A feature that the pixel's own
+                                      samples miss while its neighbour's see
+                                      it.  The store then also holds those
+                                      neighbour samples of the pixels on a
+                                      window's or tile's border (a ring one
+                                      pixel wide, inside the image).  No
+                                      effect without such an escalation
+                                      (FLIPQUAD, the tree, none); on in
+                                      fast and high */
 #define FLIPAA_FLAGS_SIGNALS  (FLIPAA_FLAG_OBJECT_EDGES | FLIPAA_FLAG_TEXTURE_GRADIENT)
-#define FLIPAA_FLAGS_ALL      0x7du
+#define FLIPAA_FLAGS_ALL      0xfdu
 
 /** Instruction sets of the kernels; names "auto", "scalar", "sse2",
  *  "sse41" (flipaa_isa_name). */
@@ -511,6 +529,12 @@ int flipaa_refine_points(flipaa_refine refine, int i, int j, double u[16], doubl
 /** Number of unique primary samples the pixels of `window` need; 0 for an
  *  empty window or one outside 0..FLIPAA_MAX_DIM. */
 uint64_t flipaa_unique_primary_samples(flipaa_primary primary, const flipaa_rect *window);
+
+/** Number of primary samples a FRAME-mode frame's presample traces: its
+ *  window's (flipaa_unique_primary_samples) and, with FLIPAA_FLAG_HALO, the
+ *  neighbour samples just outside the window that its border pixels read;
+ *  0 for NULL or a one-pass frame. */
+uint64_t flipaa_frame_primary_samples(const flipaa_frame *frame);
 #endif /* FLIPAA_EXPERIMENTAL_API */
 
 /* ------------------------------------------------------------------------- */

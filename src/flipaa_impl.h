@@ -106,7 +106,11 @@ static inline int fa_pixel_refs(flipaa_primary primary, int i, int j, fa_ref ref
 	return 4;
 }
 void fa_sample_position(flipaa_primary primary, const fa_ref *r, double *x, double *y);
-void fa_store_ranges(flipaa_primary primary, const flipaa_rect *pix, fa_store *st);
+/* The store of the pixels of `pix`; with `halo` (FLIPAA_FLAG_HALO) also the
+ * H samples one position left and right of each H line's and the V samples
+ * one position above and below each V line's, as far as `halo` (the image)
+ * reaches: the neighbours' samples that pix's border pixels compare. */
+void fa_store_ranges(flipaa_primary primary, const flipaa_rect *pix, const flipaa_rect *halo, fa_store *st);
 static inline size_t fa_store_index(const fa_store *st, const fa_ref *r)
 {
 	const fa_class_range *c = &st->cls[r->cls];
@@ -212,9 +216,22 @@ typedef struct fa_qlayout {
 	fa_qpair pair[FA_QSLOTS * (FA_QSLOTS - 1) / 2];
 	uint8_t quad1[16];   /* quadrant of each first-level sample */
 	uint8_t quad2[16];   /* quadrant of each escalation sample */
+	/* FLIPAA_FLAG_HALO: per halo sample (FA_HALO_*), the slot of the
+	 * pixel's sample nearest to it and the one quadrant it lies beside */
+	uint8_t halo_slot[4], halo_mask[4];
 } fa_qlayout;
 /* patterns.c: the layout of pixel parity (i & 1, j & 1). */
 void fa_quadrant_layout(const flipaa_config *cfg, int i_odd, int j_odd, fa_qlayout *out);
+
+/* FLIPAA_FLAG_HALO where it applies: a second level after RGSS-4 or
+ * N-rooks on FLIPTRI (its edge samples are the halo's lines); elsewhere the
+ * flag changes nothing, like FLIPAA_FLAG_QUADRANTS without escalation. */
+static inline int fa_halo_on(const flipaa_config *cfg)
+{
+	return (cfg->flags & FLIPAA_FLAG_HALO) && cfg->primary == FLIPAA_PRIMARY_FLIPTRI &&
+	       (cfg->refine == FLIPAA_REFINE_RGSS4 || cfg->refine == FLIPAA_REFINE_NROOKS16) &&
+	       cfg->escalate != FLIPAA_REFINE_NONE;
+}
 
 /* ---- small helpers shared by the files ---------------------------------- */
 static inline int fa_imin(int a, int b) { return a < b ? a : b; }
@@ -538,7 +555,15 @@ typedef struct fa_pixel {
 	int have_range;                 /* some primary sample is finite */
 	uint16_t lo[4], hi[4];          /* per-channel range of the finite
 	                                   primary samples' encoded values */
+	/* FLIPAA_FLAG_HALO: the neighbours' primary samples half a pixel
+	 * outside (FA_HALO_*), halo_ok[h] where the image has one */
+	fa_sample halo[4];
+	uint8_t halo_ok[4];
 } fa_pixel;
+/* The halo of pixel (i, j) (FLIPTRI): the H samples at positions i - 1 and
+ * i + 1 of its own H line, the V samples at positions j - 1 and j + 1 of
+ * its own V line. */
+enum { FA_HALO_LEFT = 0, FA_HALO_RIGHT = 1, FA_HALO_UP = 2, FA_HALO_DOWN = 3 };
 
 /* What a strategy adds to a refined pixel.  The tile resolves it to
  *   (prim_weight x sum of finite primaries + sum) / (finite primaries x prim_weight + weight)

@@ -113,11 +113,15 @@ static void give_back(const void *lo, const void *hi)
 static void give_back_before(flipaa_frame *f, int y)
 {
 	const fa_store *st = &f->store;
+	const int halo = fa_halo_on(&f->cfg);
 	size_t need[FA_CLASSES];
 	int c, dx, dy;
 	for (c = 0; c < FA_CLASSES; c++)
 		need[c] = SIZE_MAX;
-	for (dy = 0; dy < 2 && y + dy < f->win.y1; dy++)
+	/* FLIPAA_FLAG_HALO: row y also reads the V samples of row y - 1 (so
+	 * start there) and the H sample left of its first pixel's (one index
+	 * lower, where the store has that position) */
+	for (dy = halo && y > f->win.y0 ? -1 : 0; dy < 2 && y + dy < f->win.y1; dy++)
 		for (dx = 0; dx < 2 && f->win.x0 + dx < f->win.x1; dx++) {
 			fa_ref refs[4];
 			int k = fa_pixel_refs(f->cfg.primary, f->win.x0 + dx, y + dy, refs), s;
@@ -127,6 +131,8 @@ static void give_back_before(flipaa_frame *f, int y)
 					need[refs[s].cls] = i;
 			}
 		}
+	if (halo && need[FA_CLASS_H] != SIZE_MAX)
+		need[FA_CLASS_H] -= (size_t)(f->win.x0 - st->cls[FA_CLASS_H].pos0);
 	for (c = 0; c < FA_CLASSES; c++) {
 		if (need[c] == SIZE_MAX || need[c] <= f->released[c])
 			continue;
@@ -206,7 +212,7 @@ flipaa_status flipaa_frame_create(const flipaa_config *cfg, int width, int heigh
 	atomic_init(&f->grad_sum, 0);
 	atomic_init(&f->grad_count, 0);
 	f->refiner = fa_select_refiner(cfg);
-	if (cfg->flags & FLIPAA_FLAG_QUADRANTS) {
+	if ((cfg->flags & FLIPAA_FLAG_QUADRANTS) || fa_halo_on(cfg)) {
 		int par;
 		for (par = 0; par < 4; par++)
 			fa_quadrant_layout(cfg, par & 1, par >> 1, &f->quad[par]);
@@ -214,7 +220,7 @@ flipaa_status flipaa_frame_create(const flipaa_config *cfg, int width, int heigh
 
 	if (cfg->threshold_mode == FLIPAA_THRESHOLD_FRAME) {
 		size_t samples, pixels = (size_t)(f->win.x1 - f->win.x0) * (size_t)(f->win.y1 - f->win.y0);
-		fa_store_ranges(cfg->primary, &f->win, &f->store);
+		fa_store_ranges(cfg->primary, &f->win, fa_halo_on(cfg) ? &whole : NULL, &f->store);
 		/* one block: the samples, then a byte per pixel of the window */
 		if (!fa_mul_size(f->store.count, sizeof(fa_stored), &samples) || samples > SIZE_MAX - pixels) {
 			fa_encoder_free(cfg, &f->enc);
@@ -272,6 +278,11 @@ size_t flipaa_frame_bytes(const flipaa_frame *frame)
 	return sizeof *frame + frame->enc.bytes + (frame->store.s ? frame->store.count * sizeof(fa_stored) +
 	                        (size_t)(frame->win.x1 - frame->win.x0) * (size_t)(frame->win.y1 - frame->win.y0) : 0) +
 	       (frame->store.aux ? frame->store.count * sizeof(fa_aux) : 0);
+}
+
+uint64_t flipaa_frame_primary_samples(const flipaa_frame *frame)
+{
+	return frame && frame->store.s ? (uint64_t)frame->store.count : 0;
 }
 
 flipaa_isa flipaa_frame_isa(const flipaa_frame *frame)

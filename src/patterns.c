@@ -90,7 +90,7 @@ void fa_sample_position(flipaa_primary primary, const fa_ref *r, double *x, doub
 	}
 }
 
-void fa_store_ranges(flipaa_primary primary, const flipaa_rect *pix, fa_store *st)
+void fa_store_ranges(flipaa_primary primary, const flipaa_rect *pix, const flipaa_rect *halo, fa_store *st)
 {
 	int x0 = pix->x0, y0 = pix->y0, x1 = pix->x1, y1 = pix->y1;
 	fa_class_range *h = &st->cls[FA_CLASS_H], *v = &st->cls[FA_CLASS_V], *c = &st->cls[FA_CLASS_C];
@@ -106,6 +106,13 @@ void fa_store_ranges(flipaa_primary primary, const flipaa_rect *pix, fa_store *s
 		v->line0 = x0; v->nlines = x1 - x0 + 1; v->pos0 = y0; v->npos = y1 - y0;
 		c->line0 = 0;  c->nlines = 0;           c->pos0 = 0;  c->npos = 0;
 	}
+	if (halo) {
+		/* one position more on each side, inside the image */
+		int hp0 = clampi(x0 - 1, halo->x0, x0), hp1 = clampi(x1 + 1, x1, halo->x1);
+		int vp0 = clampi(y0 - 1, halo->y0, y0), vp1 = clampi(y1 + 1, y1, halo->y1);
+		h->pos0 = hp0; h->npos = hp1 - hp0;
+		v->pos0 = vp0; v->npos = vp1 - vp0;
+	}
 	h->line_step = (size_t)h->npos; h->pos_step = 1;
 	v->line_step = 1;               v->pos_step = (size_t)v->nlines;
 	c->line_step = (size_t)c->npos; c->pos_step = 1;
@@ -120,12 +127,13 @@ void fa_sample_owner(flipaa_primary primary, const flipaa_rect *win, const fa_re
 	int m = primary == FLIPAA_PRIMARY_FLIPTRI ? 2 : 1;
 	switch (r->cls) {
 	case FA_CLASS_H:
-		*ox = r->pos;
+		/* clamped in both: a halo sample lies one position outside */
+		*ox = clampi(r->pos, win->x0, win->x1 - 1);
 		*oy = clampi(m * r->line, win->y0, win->y1 - 1);
 		break;
 	case FA_CLASS_V:
 		*ox = clampi(m * r->line, win->x0, win->x1 - 1);
-		*oy = r->pos;
+		*oy = clampi(r->pos, win->y0, win->y1 - 1);
 		break;
 	default:
 		*ox = clampi(2 * r->pos, win->x0, win->x1 - 1);
@@ -243,6 +251,26 @@ void fa_quadrant_layout(const flipaa_config *cfg, int i_odd, int j_odd, fa_qlayo
 			out->npairs++;
 		}
 	}
+	if (fa_halo_on(cfg)) {
+		/* FLIPTRI's slot 0 is the H sample, slot 1 the V one; the halo
+		 * lies one pixel along their lines (fa_pixel) */
+		const double hu[4] = { u[0] - 1.0, u[0] + 1.0, u[1], u[1] };
+		const double hv[4] = { v[0], v[0], v[1] - 1.0, v[1] + 1.0 };
+		int h;
+		for (h = 0; h < 4; h++) {
+			double best = 1e9;
+			for (s = 0; s < k + n1; s++) {
+				double d = (u[s] - hu[h]) * (u[s] - hu[h]) + (v[s] - hv[h]) * (v[s] - hv[h]);
+				if (d < best) {
+					best = d;
+					out->halo_slot[h] = (uint8_t)s;
+				}
+			}
+			/* the quadrant of the pixel next to it (clamped into the pixel) */
+			out->halo_mask[h] = (uint8_t)(1u << quadrant_of(hu[h] < 0.0 ? 0.0 : (hu[h] > 1.0 ? 1.0 : hu[h]),
+			                                               hv[h] < 0.0 ? 0.0 : (hv[h] > 1.0 ? 1.0 : hv[h])));
+		}
+	}
 }
 
 double fa_jitter_hash(int i, int j, int level, int s, int axis)
@@ -295,6 +323,6 @@ uint64_t flipaa_unique_primary_samples(flipaa_primary primary, const flipaa_rect
 		return 0;
 	if (primary != FLIPAA_PRIMARY_FLIPTRI && primary != FLIPAA_PRIMARY_FLIPQUAD)
 		return 0;
-	fa_store_ranges(primary, window, &st);
+	fa_store_ranges(primary, window, NULL, &st);
 	return st.count;
 }

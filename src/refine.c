@@ -88,6 +88,25 @@ static void edge_result(const fa_edge_set *es, fa_refined *out)
 	out->own_primaries = 1;
 }
 
+/* FLIPAA_FLAG_HALO: the quadrants beside a neighbour's sample half a pixel
+ * outside that differs from the pixel's sample nearest to it (all[] holds
+ * the pixel's primaries, then its first-level samples) */
+static unsigned halo_quadrants(const flipaa_frame *fr, const fa_qlayout *lay, const fa_pixel *px,
+                               const fa_sample *const *all)
+{
+	unsigned esc = 0;
+	int h;
+	if (!fa_halo_on(&fr->cfg))
+		return 0;
+	for (h = 0; h < 4; h++) {
+		const fa_sample *a = all[lay->halo_slot[h]], *b = &px->halo[h];
+		if (px->halo_ok[h] && !a->bad && !b->bad &&
+		    (uint64_t)fa_gradient(a->e, b->e) > fr->escalate_above)
+			esc |= lay->halo_mask[h];
+	}
+	return esc;
+}
+
 static unsigned rays_kind(int level)
 {
 	return level == 1 ? FLIPAA_RAYS_REFINE : FLIPAA_RAYS_ESCALATE;
@@ -159,6 +178,20 @@ static int noise_like_pixel(const fa_pixel *px, const fa_sample *first, int nfir
 	return fa_noise_like(all, n);
 }
 
+/* FLIPAA_FLAG_HALO for whole-pixel escalation: any halo sample */
+static int halo_whole(const flipaa_frame *fr, const fa_pixel *px, const fa_sample *first, int nfirst)
+{
+	const fa_sample *all[FA_QSLOTS];
+	int s, n = 0;
+	if (!fa_halo_on(&fr->cfg))
+		return 0;
+	for (s = 0; s < px->k; s++)
+		all[n++] = px->prim[s];
+	for (s = 0; s < nfirst; s++)
+		all[n++] = &first[s];
+	return halo_quadrants(fr, &fr->quad[(px->i & 1) | ((px->j & 1) << 1)], px, all) != 0;
+}
+
 static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, void *call,
                                   const fa_pixel *px, fa_refined *out)
 {
@@ -180,14 +213,15 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 		edge_primaries(fr, px, es);
 	}
 	st = whole_level(fr, tr, px->i, px->j, cfg->refine, 1, first, &w,
-	                 (cfg->flags & FLIPAA_FLAG_NOISE) ? kept : NULL, &nkept, es);
+	                 ((cfg->flags & FLIPAA_FLAG_NOISE) || fa_halo_on(cfg)) ? kept : NULL, &nkept, es);
 	if (st != FLIPAA_OK)
 		return st;
 	/* escalate when the range of the samples so far (the gradient between
-	 * their per-channel lows and highs) exceeds the escalation threshold */
+	 * their per-channel lows and highs) exceeds the escalation threshold,
+	 * or (FLIPAA_FLAG_HALO) a neighbour's sample beside the pixel differs */
 	if (cfg->escalate != FLIPAA_REFINE_NONE && w.have_range &&
-	    (uint64_t)fa_gradient(w.lo, w.hi) > fr->escalate_above &&
-	    !(nkept > 0 && noise_like_pixel(px, kept, nkept))) {
+	    ((uint64_t)fa_gradient(w.lo, w.hi) > fr->escalate_above || halo_whole(fr, px, kept, nkept)) &&
+	    !((cfg->flags & FLIPAA_FLAG_NOISE) && nkept > 0 && noise_like_pixel(px, kept, nkept))) {
 		st = whole_level(fr, tr, px->i, px->j, cfg->escalate, 2, second, &w, NULL, NULL, es);
 		if (st != FLIPAA_OK)
 			return st;
@@ -223,10 +257,11 @@ typedef struct fa_quad_sums {
 /* The quadrants that need escalation: those crossed by a pair of nearby
  * samples (primary prim[0..k-1], first level first[0..nfirst-1]) that
  * differ by more than the escalation threshold. */
-static unsigned quadrants_to_escalate(const flipaa_frame *fr, const fa_qlayout *lay,
-                                      const fa_sample *const prim[4], int k,
+static unsigned quadrants_to_escalate(const flipaa_frame *fr, const fa_qlayout *lay, const fa_pixel *px,
                                       const fa_sample *first, int nfirst)
 {
+	const fa_sample *const *prim = px->prim;
+	const int k = px->k;
 	const fa_sample *all[FA_QSLOTS];
 	unsigned esc = 0;
 	int s, p;
@@ -244,6 +279,7 @@ static unsigned quadrants_to_escalate(const flipaa_frame *fr, const fa_qlayout *
 		if ((uint64_t)fa_gradient(a->e, b->e) > fr->escalate_above)
 			esc |= lay->pair[p].mask;
 	}
+	esc |= halo_quadrants(fr, lay, px, all);
 	/* three flagged quadrants escalate the whole pixel: a lone unflagged
 	 * quadrant's one sample would otherwise weigh as much as five, which
 	 * measured worse on moire (README) */
@@ -349,7 +385,7 @@ static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *t
 	if (st != FLIPAA_OK)
 		return st;
 	if (cfg->escalate != FLIPAA_REFINE_NONE) {
-		unsigned esc = quadrants_to_escalate(fr, lay, px->prim, px->k, first, nfirst);
+		unsigned esc = quadrants_to_escalate(fr, lay, px, first, nfirst);
 		if (esc) {
 			out->escalated = 1;
 			st = quadrant_level(fr, tr, px->i, px->j, cfg->escalate, 2, lay->quad2, esc,

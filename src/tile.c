@@ -83,6 +83,23 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, int x, in
 	memset(px->hi, 0, sizeof px->hi);
 	for (s = 0; s < 4; s++)
 		px->prim[s] = s < k ? &full[s] : NULL;
+	memset(px->halo_ok, 0, sizeof px->halo_ok);
+	if (fa_halo_on(&fr->cfg)) {
+		/* FLIPTRI: slot 0 is the H sample, slot 1 the V sample */
+		fa_ref own[4], h[4];
+		fa_pixel_refs(fr->cfg.primary, x, j, own);
+		h[FA_HALO_LEFT] = own[0];  h[FA_HALO_LEFT].pos--;
+		h[FA_HALO_RIGHT] = own[0]; h[FA_HALO_RIGHT].pos++;
+		h[FA_HALO_UP] = own[1];    h[FA_HALO_UP].pos--;
+		h[FA_HALO_DOWN] = own[1];  h[FA_HALO_DOWN].pos++;
+		for (s = 0; s < 4; s++) {
+			const fa_class_range *c = &st->cls[h[s].cls];
+			if (h[s].pos < c->pos0 || h[s].pos >= c->pos0 + c->npos)
+				continue; /* outside the image */
+			fa_expand_sample(fr, &px->halo[s], &st->s[fa_store_index(st, &h[s])]);
+			px->halo_ok[s] = 1;
+		}
+	}
 	for (s = 0; s < k; s++) {
 		const fa_sample *smp = &full[s];
 		if (smp->bad)
@@ -212,8 +229,10 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 	fa_tracer_init(&tr, trace, user, &local);
 
 	memset(&own_store, 0, sizeof own_store);
-	if (pl.one_pass)
-		fa_store_ranges(cfg->primary, &pl.decide, &own_store);
+	if (pl.one_pass) {
+		flipaa_rect image = { 0, 0, frame->width, frame->height };
+		fa_store_ranges(cfg->primary, &pl.decide, fa_halo_on(cfg) ? &image : NULL, &own_store);
+	}
 	memset(&size, 0, sizeof size);
 	if (pl.one_pass) {
 		size.row = (size_t)(pl.decide.x1 - pl.decide.x0);

@@ -276,10 +276,13 @@ flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_
 			 * so a tile's cost does not grow with the frame */
 			int m = fr->cfg.primary == FLIPAA_PRIMARY_FLIPTRI ? 2 : 1;
 			int ol0, ol1, op0, op1;
+			/* positions one further on each side: a halo sample
+			 * (FLIPAA_FLAG_HALO) outside the window is owned by the
+			 * border pixel next to it */
 			if (c == FA_CLASS_H) {
-				ol0 = own->y0 / m - 1; ol1 = own->y1 / m + 1; op0 = own->x0; op1 = own->x1 - 1;
+				ol0 = own->y0 / m - 1; ol1 = own->y1 / m + 1; op0 = own->x0 - 1; op1 = own->x1;
 			} else if (c == FA_CLASS_V) {
-				ol0 = own->x0 / m - 1; ol1 = own->x1 / m + 1; op0 = own->y0; op1 = own->y1 - 1;
+				ol0 = own->x0 / m - 1; ol1 = own->x1 / m + 1; op0 = own->y0 - 1; op1 = own->y1;
 			} else {
 				ol0 = own->y0 / 2 - 1; ol1 = own->y1 / 2 + 1; op0 = own->x0 / 2 - 1; op1 = own->x1 / 2 + 1;
 			}

@@ -318,6 +318,22 @@ static int fz_tile_untouched(const fz_run *r, const flipaa_rect *t)
 	return 1;
 }
 
+
+/* FLIPAA_FLAG_HALO (where it applies: FLIPTRI, RGSS-4 or N-rooks, an
+ * escalation) adds the H samples one position outside the window on every
+ * H line and the V samples one outside on every V line, inside the image */
+static uint64_t fz_halo_ring(const flipaa_config *cfg, const flipaa_rect *w, int W, int H)
+{
+	uint64_t hl, vl;
+	if (!(cfg->flags & FLIPAA_FLAG_HALO) || cfg->primary != FLIPAA_PRIMARY_FLIPTRI ||
+	    (cfg->refine != FLIPAA_REFINE_RGSS4 && cfg->refine != FLIPAA_REFINE_NROOKS16) ||
+	    cfg->escalate == FLIPAA_REFINE_NONE)
+		return 0;
+	hl = (uint64_t)((w->y1 >> 1) - ((w->y0 + 1) >> 1) + 1);
+	vl = (uint64_t)((w->x1 >> 1) - ((w->x0 + 1) >> 1) + 1);
+	return hl * (uint64_t)((w->x0 > 0) + (w->x1 < W)) + vl * (uint64_t)((w->y0 > 0) + (w->y1 < H));
+}
+
 static flipaa_status fz_render_frame(fz_run *r)
 {
 	const flipaa_config *cfg = r->cfg;
@@ -383,8 +399,10 @@ static flipaa_status fz_render_frame(fz_run *r)
 			}
 		}
 		c->record = 0;
-		/* every unique primary sample exactly once */
-		FZ_CHECK(c->prim == flipaa_unique_primary_samples(cfg->primary, win));
+		/* every unique primary sample exactly once: the window's, and with
+		 * FLIPAA_FLAG_HALO the ring its border pixels compare */
+		FZ_CHECK(c->prim == flipaa_unique_primary_samples(cfg->primary, win) + fz_halo_ring(cfg, win, r->W, r->H));
+		FZ_CHECK(flipaa_frame_primary_samples(f) == c->prim);
 		FZ_CHECK(c->npos == c->prim);
 		qsort(c->pos, c->npos, sizeof c->pos[0], fz_cmp_pos);
 		for (i = 1; i < c->npos; i++)

@@ -48,7 +48,7 @@ const char *kUsage =
 	"  --thr-scale X  --thr-floor X  --thr-cap X  --thr-fixed X  --esc-scale X\n"
 	"  --primary-weight W  weight of primary samples in refined pixels (0..1)\n"
 	"  --gamma G  --jitter J  --transmit\n"
-	"  --block2x2  --quadrants  --noise  --edge  --no-flags  --isa @ISAS@\n"
+	"  --block2x2  --quadrants  --noise  --edge  --halo  --no-flags  --isa @ISAS@\n"
 	"                   (each flag replaces the preset's flags: list them all)\n"
 	"  --threads N      tiles rendered by N threads (default 1)\n"
 	"  --tile N         tile size in pixels (default 32)\n"
@@ -292,6 +292,7 @@ int main(int argc, char **argv)
 		else if (a == "--quadrants") { ov.flags = true; ov.v.flags |= FLIPAA_FLAG_QUADRANTS; }
 		else if (a == "--noise") { ov.flags = true; ov.v.flags |= FLIPAA_FLAG_NOISE; }
 		else if (a == "--edge") { ov.flags = true; ov.v.flags |= FLIPAA_FLAG_EDGE; }
+		else if (a == "--halo") { ov.flags = true; ov.v.flags |= FLIPAA_FLAG_HALO; }
 		else if (a == "--depth") { ov.depth = true; ov.v.tree_depth = parse_int("--depth", val()); }
 		else if (a == "--no-flags") { ov.flags = true; ov.v.flags = 0; }
 		else if (a == "--isa") {

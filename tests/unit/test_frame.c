@@ -47,16 +47,24 @@ static void traced_once(void)
 	static const int sizes[][2] = { { 1, 1 }, { 1, 7 }, { 7, 1 }, { 3, 5 }, { 8, 8 }, { 13, 9 }, { 32, 32 } };
 	static const flipaa_rect wins[] = { { 0, 0, 37, 29 }, { 1, 3, 30, 20 }, { 5, 2, 6, 3 }, { 2, 2, 4, 9 } };
 	int prim, si, wi;
-	for (prim = 0; prim < 2; prim++)
+	/* prim 2: FLIPTRI with fast, whose FLIPAA_FLAG_HALO also traces, once,
+	 * the H samples one position outside the window on each H line and the
+	 * V samples one outside on each V line, inside the image */
+	for (prim = 0; prim < 3; prim++)
 		for (wi = 0; wi < 4; wi++)
 			for (si = 0; si < 7; si++) {
 				flipaa_config cfg;
 				rec r;
 				float *img = malloc(37 * 29 * 5 * sizeof(float));
 				size_t q;
-				uint64_t uniq = flipaa_unique_primary_samples((flipaa_primary)prim, &wins[wi]);
+				const flipaa_rect *w = &wins[wi];
+				uint64_t uniq = flipaa_unique_primary_samples(prim == 1 ? FLIPAA_PRIMARY_FLIPQUAD : FLIPAA_PRIMARY_FLIPTRI, w);
 				flipaa_stats stats = { 0 };
-				flipaa_config_preset(&cfg, prim ? FLIPAA_PRESET_PAPER_QUAD : FLIPAA_PRESET_PAPER_TRI);
+				if (prim == 2)
+					uniq += (uint64_t)((w->y1 >> 1) - ((w->y0 + 1) >> 1) + 1) * (uint64_t)((w->x0 > 0) + (w->x1 < 37)) +
+					        (uint64_t)((w->x1 >> 1) - ((w->x0 + 1) >> 1) + 1) * (uint64_t)((w->y0 > 0) + (w->y1 < 29));
+				flipaa_config_preset(&cfg, prim == 2 ? FLIPAA_PRESET_FAST :
+				                     prim ? FLIPAA_PRESET_PAPER_QUAD : FLIPAA_PRESET_PAPER_TRI);
 				memset(&r, 0, sizeof r);
 				r.cap = 4 * 37 * 29;
 				r.keys = malloc(r.cap * sizeof *r.keys);
@@ -78,6 +86,85 @@ static void traced_once(void)
 				free(r.keys);
 				free(img);
 			}
+}
+
+/* ---- FLIPAA_FLAG_HALO ----------------------------------------------------- */
+/* A white disc on a black frame, centred on one of pixel P's halo samples
+ * (a neighbour's edge sample half a pixel outside P, on P's own H or V
+ * line), 0.6 px across the radius: it covers a sliver of P but none of P's
+ * own three primaries and four RGSS samples.  Where the neighbour that sees
+ * it is P's 2x2 block mate, P is refined (the block is); with the halo P
+ * then escalates the one quadrant beside the disc, without it P keeps its
+ * seven samples.  Where the neighbour is in the next block P is not
+ * refined at all, and the halo changes nothing for it. */
+typedef struct disc {
+	double x, y, r;
+	int pi, pj;            /* P */
+	int esc_in_p, esc_out; /* escalation rays inside P: in the quadrant, elsewhere */
+	int qx, qy;            /* the quadrant wanted */
+} disc;
+
+static int disc_trace(const flipaa_trace_args *a)
+{
+	disc *d = (disc *)a->user;
+	int l;
+	for (l = 0; l < 4; l++) {
+		double dx = a->x[l] - d->x, dy = a->y[l] - d->y;
+		float v = dx * dx + dy * dy <= d->r * d->r ? 1.0f : 0.0f;
+		if (!a->valid[l])
+			continue;
+		a->r[l] = a->g[l] = a->b[l] = v;
+		a->f[l] = a->t[l] = 0.0f;
+		if (a->kind == FLIPAA_RAYS_ESCALATE && fabs(a->x[l] - d->pi) < 0.5 && fabs(a->y[l] - d->pj) < 0.5) {
+			int qx = a->x[l] > d->pi, qy = a->y[l] > d->pj;
+			if (qx == d->qx && qy == d->qy)
+				d->esc_in_p++;
+			else
+				d->esc_out++;
+		}
+	}
+	return 0;
+}
+
+static void halo(void)
+{
+	enum { W = 16, H = 16 };
+	int par, h, with;
+	for (par = 0; par < 4; par++)
+		for (h = 0; h < 4; h++) {
+			const int pi = 6 + (par & 1), pj = 6 + (par >> 1);
+			double u[4], v[4], hx, hy;
+			/* is the neighbour that sees the disc P's block mate? */
+			const int inward = h == 0 ? (pi & 1) : h == 1 ? !(pi & 1) : h == 2 ? (pj & 1) : !(pj & 1);
+			int counts7[2] = { -1, -1 }, failed = tu_failures;
+			CHECK(flipaa_primary_points(FLIPAA_PRIMARY_FLIPTRI, pi, pj, u, v) == 3);
+			/* slot 0 is P's H sample, slot 1 its V sample (trace coordinates) */
+			hx = (h < 2 ? pi - 0.5 + u[0] + (h ? 1.0 : -1.0) : pi - 0.5 + u[1]);
+			hy = (h < 2 ? pj - 0.5 + v[0] : pj - 0.5 + v[1] + (h == 3 ? 1.0 : -1.0));
+			for (with = 0; with < 2; with++) {
+				flipaa_config cfg;
+				float img[W * H * 5];
+				uint8_t counts[W * H];
+				disc d = { hx, hy, 0.6, pi, pj, 0, 0, hx > pi, hy > pj };
+				flipaa_config_preset(&cfg, FLIPAA_PRESET_FAST);
+				cfg.jitter = 0.0;
+				if (!with)
+					cfg.flags &= ~FLIPAA_FLAG_HALO;
+				CHECK_STATUS(tu_render(&cfg, W, H, NULL, 5, 3, disc_trace, &d, img, counts, NULL, NULL), FLIPAA_OK);
+				counts7[with] = counts[pj * W + pi];
+				if (inward && with) {
+					/* escalated: the four N-rooks samples of that quadrant */
+					CHECK(counts[pj * W + pi] == 3 + 4 + 4);
+					CHECK(d.esc_in_p == 4 && d.esc_out == 0);
+				} else {
+					CHECK(counts[pj * W + pi] == (inward ? 3 + 4 : 3));
+					CHECK(d.esc_in_p == 0 && d.esc_out == 0);
+				}
+			}
+			if (tu_failures != failed)
+				fprintf(stderr, "halo: P (%d, %d), halo sample %d at (%g, %g): counts %d without, %d with\n",
+				        pi, pj, h, hx, hy, counts7[0], counts7[1]);
+		}
 }
 
 /* ---- identical images for any tiling, thread count and order ------------ */
@@ -659,7 +746,7 @@ static void bad_input(void)
 	BAD(refine, (flipaa_refine)4, FLIPAA_ERROR_OPTION);
 	BAD(escalate, FLIPAA_REFINE_RGSS4, FLIPAA_ERROR_OPTION);         /* same as refine */
 	BAD(threshold_mode, (flipaa_threshold_mode)3, FLIPAA_ERROR_OPTION);
-	BAD(flags, 0x80u, FLIPAA_ERROR_OPTION);
+	BAD(flags, 0x100u, FLIPAA_ERROR_OPTION);
 	BAD(isa, (flipaa_isa)9, FLIPAA_ERROR_OPTION);
 	BAD(threshold_scale, 0.0, FLIPAA_ERROR_THRESHOLD);
 	BAD(threshold_scale, NAN, FLIPAA_ERROR_THRESHOLD);
@@ -961,6 +1048,7 @@ int main(void)
 	tiling_independence();
 	partial_renders();
 	store_given_back();
+	halo();
 	thresholds();
 	nonfinite();
 	hot_pixel_frame();

@@ -166,22 +166,28 @@ static void quadrant_shares(void)
 /* The store's layout (patterns.c, fa_store_ranges): within a window every
  * primary sample has one index in [0, count), distinct samples distinct
  * ones, and fa_row_indices gives a row the indices fa_store_index gives its
- * pixels one by one, for any part of any row. */
+ * pixels one by one, for any part of any row.  With a halo (FLIPTRI,
+ * FLIPAA_FLAG_HALO) the same holds for the pixels' halo samples inside the
+ * image, and the store holds nothing else. */
 static void store_layout(void)
 {
-	int prim, w, h, x0, y0;
-	for (prim = 0; prim < 2; prim++)
+	int prim, w, h, x0, y0, halo;
+	for (halo = 0; halo < 2; halo++)
+	for (prim = 0; prim < 2 - halo; prim++)
 		for (h = 1; h <= 7; h++)
 			for (w = 1; w <= 7; w++)
 				for (y0 = 0; y0 < 2; y0++)
 					for (x0 = 0; x0 < 2; x0++) {
 						flipaa_rect r = { 3 + x0, 5 + y0, 3 + x0 + w, 5 + y0 + h };
+						/* an image that ends at the window on the left and top
+						 * for x0 = y0 = 0, one pixel beyond it otherwise */
+						flipaa_rect image = { 3, 5, r.x1 + x0, r.y1 + y0 };
 						fa_store st;
-						fa_ref *seen, refs[4];
+						fa_ref *seen, refs[8];
 						unsigned char *hit;
 						size_t idx[4 * 7], i;
 						int i0, i1, j, p, s, k;
-						fa_store_ranges((flipaa_primary)prim, &r, &st);
+						fa_store_ranges((flipaa_primary)prim, &r, halo ? &image : NULL, &st);
 						hit = calloc(st.count, 1);
 						seen = calloc(st.count, sizeof *seen);
 						if (!hit || !seen)
@@ -189,6 +195,19 @@ static void store_layout(void)
 						for (j = r.y0; j < r.y1; j++)
 							for (p = r.x0; p < r.x1; p++) {
 								k = fa_pixel_refs((flipaa_primary)prim, p, j, refs);
+								if (halo) {
+									/* left, right (H line), up, down (V line) */
+									refs[3] = refs[0]; refs[3].pos = p - 1;
+									refs[4] = refs[0]; refs[4].pos = p + 1;
+									refs[5] = refs[1]; refs[5].pos = j - 1;
+									refs[6] = refs[1]; refs[6].pos = j + 1;
+									for (s = 3; s < 7; s++) {
+										int v = refs[s].cls == FA_CLASS_H ? refs[s].pos >= image.x0 && refs[s].pos < image.x1
+										                                  : refs[s].pos >= image.y0 && refs[s].pos < image.y1;
+										if (v)
+											refs[k++] = refs[s];
+									}
+								}
 								for (s = 0; s < k; s++) {
 									i = fa_store_index(&st, &refs[s]);
 									CHECK(i < st.count);
