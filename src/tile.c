@@ -41,78 +41,6 @@ static void plan_tile(const flipaa_frame *fr, const flipaa_rect *tile, fa_tile_p
 	pl->decide = dec;
 }
 
-/* The part of store st with H positions [h0, h1) and V positions [v0, v1),
- * C too if with_c: the same memory and indices, fewer samples to trace. */
-static void narrow_class(fa_class_range *c, int p0, int p1)
-{
-	if (p0 < c->pos0)
-		p0 = c->pos0;
-	if (p1 > c->pos0 + c->npos)
-		p1 = c->pos0 + c->npos;
-	if (p1 <= p0) {
-		c->npos = 0;
-		return;
-	}
-	c->base += (size_t)(p0 - c->pos0) * c->pos_step;
-	c->pos0 = p0;
-	c->npos = p1 - p0;
-}
-
-static void store_part(const fa_store *st, int h0, int h1, int v0, int v1, int with_c, fa_store *out)
-{
-	*out = *st;
-	narrow_class(&out->cls[FA_CLASS_H], h0, h1);
-	narrow_class(&out->cls[FA_CLASS_V], v0, v1);
-	if (!with_c)
-		out->cls[FA_CLASS_C].npos = 0;
-}
-
-/* One-pass FLIPAA_FLAG_HALO: trace the side of the ring around the
- * decision rectangle d (the H samples of column d.x0 - 1 or d.x1, the V
- * samples of row d.y0 - 1 or d.y1) next to which the tile has a refined
- * pixel; only refined pixels read their halo, and a flat tile pays for
- * none of it.  Which sides get traced depends on the tile, the samples'
- * colours do not. */
-static flipaa_status trace_ring(const flipaa_frame *fr, const fa_store *st, const fa_tile_plan *pl,
-                                const uint8_t *decision, const fa_tracer *tr)
-{
-	const flipaa_rect *d = &pl->decide, *t = &pl->tile;
-	const size_t dw = (size_t)(d->x1 - d->x0);
-	flipaa_status status;
-	int side, i, j;
-	for (side = 0; side < 4; side++) {
-		/* left, right, top, bottom: the tile's pixels along that side */
-		int want = 0;
-		fa_store part;
-		if ((side == 0 && t->x0 != d->x0) || (side == 1 && t->x1 != d->x1) ||
-		    (side == 2 && t->y0 != d->y0) || (side == 3 && t->y1 != d->y1))
-			continue;
-		if (side < 2) {
-			i = side == 0 ? d->x0 : d->x1 - 1;
-			for (j = t->y0; j < t->y1 && !want; j++)
-				want = (decision[(size_t)(j - d->y0) * dw + (size_t)(i - d->x0)] & FA_DECIDE_REFINE) != 0;
-		} else {
-			j = side == 2 ? d->y0 : d->y1 - 1;
-			for (i = t->x0; i < t->x1 && !want; i++)
-				want = (decision[(size_t)(j - d->y0) * dw + (size_t)(i - d->x0)] & FA_DECIDE_REFINE) != 0;
-		}
-		if (!want)
-			continue;
-		if (side == 0)
-			store_part(st, d->x0 - 1, d->x0, 0, 0, 0, &part);
-		else if (side == 1)
-			store_part(st, d->x1, d->x1 + 1, 0, 0, 0, &part);
-		else if (side == 2)
-			store_part(st, 0, 0, d->y0 - 1, d->y0, 0, &part);
-		else
-			store_part(st, 0, 0, d->y1, d->y1 + 1, 0, &part);
-		status = fa_trace_store(fr, &part, NULL, tr);
-		if (status != FLIPAA_OK)
-			return status;
-	}
-	return FLIPAA_OK;
-}
-
 /* The primary colours of row j of the tile, slot by slot, into the resolve
  * buffer (non-finite ones as 0); each pixel's finite ones into count[p],
  * the weight of a pixel that is not refined.  Returns k. */
@@ -323,23 +251,13 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 	}
 
 	if (pl.one_pass) {
-		fa_store core;
-		const flipaa_rect *d = &pl.decide;
 		own_store.s = sc.samples;
 		own_store.aux = sc.aux;
-		/* the decision rectangle's own samples first: the halo ring
-		 * (FLIPAA_FLAG_HALO) only where the decisions want it */
-		store_part(&own_store, d->x0, d->x1, d->y0, d->y1, 1, &core);
-		status = fa_trace_store(frame, &core, NULL, &tr);
+		status = fa_trace_store(frame, &own_store, NULL, &tr);
 		if (status != FLIPAA_OK)
 			goto done;
 		st = &own_store;
 		fa_decide(frame, st, &pl.decide, tile, &sc, &gsum, &gcount);
-		if (fa_halo_on(cfg)) {
-			status = trace_ring(frame, &own_store, &pl, sc.decision, &tr);
-			if (status != FLIPAA_OK)
-				goto done;
-		}
 	} else {
 		st = &frame->store;
 	}
