@@ -281,9 +281,12 @@ typedef enum flipaa_threshold_mode {
                                       the escalation threshold: per quadrant
                                       (that sample's) with
                                       FLIPAA_FLAG_QUADRANTS, else the whole
-                                      pixel.  A feature that the pixel's own
-                                      samples miss while its neighbour's see
-                                      it.  The store then also holds those
+                                      pixel; and a pixel that is not refined
+                                      is, where a halo sample differs from
+                                      its nearest primary by as much (not
+                                      with FLIPAA_FLAG_TEXTURE_GRADIENT).  A
+                                      feature that the pixel's own samples
+                                      miss while its neighbour's see it.  The store then also holds those
                                       neighbour samples of the pixels on a
                                       window's or tile's border (a ring one
                                       pixel wide, inside the image).  No

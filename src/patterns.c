@@ -266,6 +266,14 @@ void fa_quadrant_layout(const flipaa_config *cfg, int i_odd, int j_odd, fa_qlayo
 					out->halo_slot[h] = (uint8_t)s;
 				}
 			}
+			best = 1e9;
+			for (s = 0; s < k; s++) {
+				double d = (u[s] - hu[h]) * (u[s] - hu[h]) + (v[s] - hv[h]) * (v[s] - hv[h]);
+				if (d < best) {
+					best = d;
+					out->halo_prim[h] = (uint8_t)s;
+				}
+			}
 			/* the quadrant of the pixel next to it (clamped into the pixel) */
 			out->halo_mask[h] = (uint8_t)(1u << quadrant_of(hu[h] < 0.0 ? 0.0 : (hu[h] > 1.0 ? 1.0 : hu[h]),
 			                                               hv[h] < 0.0 ? 0.0 : (hv[h] > 1.0 ? 1.0 : hv[h])));

@@ -112,6 +112,21 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, int x, in
 	}
 }
 
+/* FLIPAA_FLAG_HALO for a pixel that is not refined: does a halo sample
+ * differ from the pixel's primary nearest to it by more than the escalation
+ * threshold? */
+static int halo_refines(const flipaa_frame *fr, const fa_pixel *px)
+{
+	const fa_qlayout *lay = &fr->quad[(px->i & 1) | ((px->j & 1) << 1)];
+	int h;
+	for (h = 0; h < 4; h++) {
+		const fa_sample *a = px->prim[lay->halo_prim[h]], *b = &px->halo[h];
+		if (px->halo_ok[h] && !a->bad && !b->bad && (uint64_t)fa_gradient(a->e, b->e) > fr->escalate_above)
+			return 1;
+	}
+	return 0;
+}
+
 /* Row j of the tile: gather, refine where the decisions say so, weigh and
  * resolve into the staged output.  A pixel that is not refined resolves
  * to the box of its finite primaries (weight 1 each, nothing added). */
@@ -144,11 +159,24 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 			tr->stats->pixels_object_edge++;
 		if (drow[p] & FA_DECIDE_QUIET)
 			tr->stats->pixels_texture_quiet++;
-		if (!(drow[p] & FA_DECIDE_REFINE) || !fr->refiner)
+		if (!fr->refiner)
 			continue;
+		if (!(drow[p] & FA_DECIDE_REFINE)) {
+			/* FLIPAA_FLAG_HALO: a pixel its block left alone is refined
+			 * where its halo differs from its nearest primary by more
+			 * than the escalation threshold (a neighbour's edge sample
+			 * sees what its own three do not); not where detection
+			 * compares texture-aware colours, which this would undo */
+			if (!fa_halo_on(&fr->cfg) || (fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT))
+				continue;
+			gather_refined(fr, st, tile->x0 + p, j, p, tw, k, sc, &px, full);
+			if (!halo_refines(fr, &px))
+				continue;
+		} else {
+			gather_refined(fr, st, tile->x0 + p, j, p, tw, k, sc, &px, full);
+		}
 		finite_prims = (int)sc->count[p];
 		memset(&ref, 0, sizeof ref);
-		gather_refined(fr, st, tile->x0 + p, j, p, tw, k, sc, &px, full);
 		tr->stats->pixels_refined++;
 		status = fr->refiner->refine(fr, tr, call, &px, &ref);
 		if (status != FLIPAA_OK)

@@ -93,10 +93,10 @@ static void traced_once(void)
  * (a neighbour's edge sample half a pixel outside P, on P's own H or V
  * line), 0.6 px across the radius: it covers a sliver of P but none of P's
  * own three primaries and four RGSS samples.  Where the neighbour that sees
- * it is P's 2x2 block mate, P is refined (the block is); with the halo P
- * then escalates the one quadrant beside the disc, without it P keeps its
- * seven samples.  Where the neighbour is in the next block P is not
- * refined at all, and the halo changes nothing for it. */
+ * it is P's 2x2 block mate, P is refined (the block is) and without the
+ * halo keeps its seven samples; where the neighbour is in the next block,
+ * P is not refined at all without the halo.  With it, P is refined either
+ * way and escalates the one quadrant beside the disc. */
 typedef struct disc {
 	double x, y, r;
 	int pi, pj;            /* P */
@@ -152,8 +152,9 @@ static void halo(void)
 					cfg.flags &= ~FLIPAA_FLAG_HALO;
 				CHECK_STATUS(tu_render(&cfg, W, H, NULL, 5, 3, disc_trace, &d, img, counts, NULL, NULL), FLIPAA_OK);
 				counts7[with] = counts[pj * W + pi];
-				if (inward && with) {
-					/* escalated: the four N-rooks samples of that quadrant */
+				if (with) {
+					/* refined (by its block, or by the halo) and escalated:
+					 * the four N-rooks samples of that quadrant */
 					CHECK(counts[pj * W + pi] == 3 + 4 + 4);
 					CHECK(d.esc_in_p == 4 && d.esc_out == 0);
 				} else {
