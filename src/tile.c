@@ -112,16 +112,34 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, int x, in
 	}
 }
 
-/* FLIPAA_FLAG_HALO for a pixel that is not refined: does a halo sample
- * differ from the pixel's primary nearest to it by more than the escalation
- * threshold? */
-static int halo_refines(const flipaa_frame *fr, const fa_pixel *px)
+/* FLIPAA_FLAG_HALO for a pixel that is not refined, column p of the row
+ * gather_row took (its store indices in idx, k slots of n): does a halo
+ * sample differ from the pixel's primary nearest to it by more than the
+ * escalation threshold?  Every pixel of the image asks, so the halo is
+ * found from the row's indices (FLIPTRI: slot 0 is the H sample, whose
+ * neighbours on its line are one position step away, slot 1 the V sample)
+ * and two samples of the same colour, most pairs of a flat region, are
+ * passed over without encoding them: their gradient is 0. */
+static int halo_refines(const flipaa_frame *fr, const fa_store *st, const size_t *idx, int n, int p, int i, int j)
 {
-	const fa_qlayout *lay = &fr->quad[(px->i & 1) | ((px->j & 1) << 1)];
+	const fa_qlayout *lay = &fr->quad[(i & 1) | ((j & 1) << 1)];
+	const fa_class_range *hc = &st->cls[FA_CLASS_H], *vc = &st->cls[FA_CLASS_V];
+	const size_t hi = idx[p], vi = idx[(size_t)n + p];
+	const int ok[4] = { i > hc->pos0, i + 1 < hc->pos0 + hc->npos, j > vc->pos0, j + 1 < vc->pos0 + vc->npos };
+	const size_t at[4] = { hi - hc->pos_step, hi + hc->pos_step, vi - vc->pos_step, vi + vc->pos_step };
 	int h;
 	for (h = 0; h < 4; h++) {
-		const fa_sample *a = px->prim[lay->halo_prim[h]], *b = &px->halo[h];
-		if (px->halo_ok[h] && !a->bad && !b->bad && (uint64_t)fa_gradient(a->e, b->e) > fr->escalate_above)
+		const fa_stored *a, *b;
+		uint16_t ea[4], eb[4];
+		if (!ok[h])
+			continue; /* outside the image */
+		a = &st->s[idx[(size_t)lay->halo_prim[h] * n + p]];
+		b = &st->s[at[h]];
+		if (memcmp(a, b, sizeof *a) == 0 || fa_stored_bad(a) || fa_stored_bad(b))
+			continue;
+		fa_encode_stored(fr, a, ea);
+		fa_encode_stored(fr, b, eb);
+		if ((uint64_t)fa_gradient(ea, eb) > fr->escalate_above)
 			return 1;
 	}
 	return 0;
@@ -167,14 +185,11 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 			 * than the escalation threshold (a neighbour's edge sample
 			 * sees what its own three do not); not where detection
 			 * compares texture-aware colours, which this would undo */
-			if (!fa_halo_on(&fr->cfg) || (fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT))
+			if (!fa_halo_on(&fr->cfg) || (fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT) ||
+			    !halo_refines(fr, st, sc->prim_idx, tw, p, tile->x0 + p, j))
 				continue;
-			gather_refined(fr, st, tile->x0 + p, j, p, tw, k, sc, &px, full);
-			if (!halo_refines(fr, &px))
-				continue;
-		} else {
-			gather_refined(fr, st, tile->x0 + p, j, p, tw, k, sc, &px, full);
 		}
+		gather_refined(fr, st, tile->x0 + p, j, p, tw, k, sc, &px, full);
 		finite_prims = (int)sc->count[p];
 		memset(&ref, 0, sizeof ref);
 		tr->stats->pixels_refined++;
