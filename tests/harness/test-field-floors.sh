@@ -24,12 +24,12 @@ check_floors <<'FLOORS' || status=$?
 # source method psnr_floor rays_ceiling
 Checkered_plane-80x60-s8 paper-tri      22.31   2.2789
 Checkered_plane-80x60-s8 paper-quad     25.40   6.3062
-Checkered_plane-80x60-s8 fast           28.69   5.1681
-Checkered_plane-80x60-s8 high           29.91   6.6020
+Checkered_plane-80x60-s8 fast           29.60   5.6602
+Checkered_plane-80x60-s8 high           31.80   8.1541
 shadows-80x60-s8 paper-tri      42.20   2.1616
 shadows-80x60-s8 paper-quad     47.07   5.9050
-shadows-80x60-s8 fast           45.51   2.7982
-shadows-80x60-s8 high           45.92   3.5182
+shadows-80x60-s8 fast           46.81   3.0558
+shadows-80x60-s8 high           46.91   4.2670
 bwstripe-80x60-s8 paper-tri      12.86   4.1064
 bwstripe-80x60-s8 paper-quad     16.85  14.4458
 bwstripe-80x60-s8 fast           15.78   5.2216
