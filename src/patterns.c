@@ -216,6 +216,21 @@ static int quadrant_of(double u, double v)
 	return (u >= 0.5 ? 1 : 0) + (v >= 0.5 ? 2 : 0);
 }
 
+/* Of the points (u[s], v[s]), s < n, the first nearest to (x, y). */
+static int nearest_slot(const double *u, const double *v, int n, double x, double y)
+{
+	double best = 1e9;
+	int s, at = 0;
+	for (s = 0; s < n; s++) {
+		double d = (u[s] - x) * (u[s] - x) + (v[s] - y) * (v[s] - y);
+		if (d < best) {
+			best = d;
+			at = s;
+		}
+	}
+	return at;
+}
+
 void fa_quadrant_layout(const flipaa_config *cfg, int i_odd, int j_odd, fa_qlayout *out)
 {
 	double u[FA_QSLOTS], v[FA_QSLOTS], ru[16], rv[16], stratum;
@@ -258,22 +273,8 @@ void fa_quadrant_layout(const flipaa_config *cfg, int i_odd, int j_odd, fa_qlayo
 		const double hv[4] = { v[0], v[0], v[1] - 1.0, v[1] + 1.0 };
 		int h;
 		for (h = 0; h < 4; h++) {
-			double best = 1e9;
-			for (s = 0; s < k + n1; s++) {
-				double d = (u[s] - hu[h]) * (u[s] - hu[h]) + (v[s] - hv[h]) * (v[s] - hv[h]);
-				if (d < best) {
-					best = d;
-					out->halo_slot[h] = (uint8_t)s;
-				}
-			}
-			best = 1e9;
-			for (s = 0; s < k; s++) {
-				double d = (u[s] - hu[h]) * (u[s] - hu[h]) + (v[s] - hv[h]) * (v[s] - hv[h]);
-				if (d < best) {
-					best = d;
-					out->halo_prim[h] = (uint8_t)s;
-				}
-			}
+			out->halo_slot[h] = (uint8_t)nearest_slot(u, v, k + n1, hu[h], hv[h]);
+			out->halo_prim[h] = (uint8_t)nearest_slot(u, v, k, hu[h], hv[h]);
 			/* the quadrant of the pixel next to it (clamped into the pixel) */
 			out->halo_mask[h] = (uint8_t)(1u << quadrant_of(hu[h] < 0.0 ? 0.0 : (hu[h] > 1.0 ? 1.0 : hu[h]),
 			                                               hv[h] < 0.0 ? 0.0 : (hv[h] > 1.0 ? 1.0 : hv[h])));

@@ -67,6 +67,25 @@ static int gather_row(const flipaa_frame *fr, const fa_store *st, int x0, int j,
 	return k;
 }
 
+/* The halo of column p of the row gather_row took (FA_HALO_*, fa_pixel),
+ * found from the row's store indices idx (k slots of n): FLIPTRI's slot 0
+ * is the H sample, whose neighbours on its line are one position step
+ * away, slot 1 the V sample.  at[h] is set where ok[h], where the image has
+ * that sample. */
+static void halo_indices(const fa_store *st, const size_t *idx, int n, int p, int i, int j, size_t at[4], int ok[4])
+{
+	const fa_class_range *hc = &st->cls[FA_CLASS_H], *vc = &st->cls[FA_CLASS_V];
+	const size_t hi = idx[p], vi = idx[(size_t)n + p];
+	ok[FA_HALO_LEFT] = i > hc->pos0;
+	ok[FA_HALO_RIGHT] = i + 1 < hc->pos0 + hc->npos;
+	ok[FA_HALO_UP] = j > vc->pos0;
+	ok[FA_HALO_DOWN] = j + 1 < vc->pos0 + vc->npos;
+	at[FA_HALO_LEFT] = hi - hc->pos_step;
+	at[FA_HALO_RIGHT] = hi + hc->pos_step;
+	at[FA_HALO_UP] = vi - vc->pos_step;
+	at[FA_HALO_DOWN] = vi + vc->pos_step;
+}
+
 /* A pixel to refine, column p of the row gather_row took: its primary
  * samples with their encoding (the strategies' view, kept in *full). */
 static void gather_refined(const flipaa_frame *fr, const fa_store *st, int x, int j, int p, int tw, int k,
@@ -85,20 +104,14 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, int x, in
 		px->prim[s] = s < k ? &full[s] : NULL;
 	memset(px->halo_ok, 0, sizeof px->halo_ok);
 	if (fa_halo_on(&fr->cfg)) {
-		/* FLIPTRI: slot 0 is the H sample, slot 1 the V sample */
-		fa_ref own[4], h[4];
-		fa_pixel_refs(fr->cfg.primary, x, j, own);
-		h[FA_HALO_LEFT] = own[0];  h[FA_HALO_LEFT].pos--;
-		h[FA_HALO_RIGHT] = own[0]; h[FA_HALO_RIGHT].pos++;
-		h[FA_HALO_UP] = own[1];    h[FA_HALO_UP].pos--;
-		h[FA_HALO_DOWN] = own[1];  h[FA_HALO_DOWN].pos++;
-		for (s = 0; s < 4; s++) {
-			const fa_class_range *c = &st->cls[h[s].cls];
-			if (h[s].pos < c->pos0 || h[s].pos >= c->pos0 + c->npos)
-				continue; /* outside the image */
-			fa_expand_sample(fr, &px->halo[s], &st->s[fa_store_index(st, &h[s])]);
-			px->halo_ok[s] = 1;
-		}
+		size_t at[4];
+		int ok[4];
+		halo_indices(st, sc->prim_idx, tw, p, x, j, at, ok);
+		for (s = 0; s < 4; s++)
+			if (ok[s]) {
+				fa_expand_sample(fr, &px->halo[s], &st->s[at[s]]);
+				px->halo_ok[s] = 1;
+			}
 	}
 	for (s = 0; s < k; s++) {
 		const fa_sample *smp = &full[s];
@@ -113,21 +126,16 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, int x, in
 }
 
 /* FLIPAA_FLAG_HALO for a pixel that is not refined, column p of the row
- * gather_row took (its store indices in idx, k slots of n): does a halo
- * sample differ from the pixel's primary nearest to it by more than the
- * escalation threshold?  Every pixel of the image asks, so the halo is
- * found from the row's indices (FLIPTRI: slot 0 is the H sample, whose
- * neighbours on its line are one position step away, slot 1 the V sample)
- * and two samples of the same colour, most pairs of a flat region, are
- * passed over without encoding them: their gradient is 0. */
+ * gather_row took: does a halo sample differ from the pixel's primary
+ * nearest to it by more than the escalation threshold?  Every pixel of the
+ * image asks, so two samples of the same colour, most pairs of a flat
+ * region, are passed over without encoding them: their gradient is 0. */
 static int halo_refines(const flipaa_frame *fr, const fa_store *st, const size_t *idx, int n, int p, int i, int j)
 {
 	const fa_qlayout *lay = &fr->quad[(i & 1) | ((j & 1) << 1)];
-	const fa_class_range *hc = &st->cls[FA_CLASS_H], *vc = &st->cls[FA_CLASS_V];
-	const size_t hi = idx[p], vi = idx[(size_t)n + p];
-	const int ok[4] = { i > hc->pos0, i + 1 < hc->pos0 + hc->npos, j > vc->pos0, j + 1 < vc->pos0 + vc->npos };
-	const size_t at[4] = { hi - hc->pos_step, hi + hc->pos_step, vi - vc->pos_step, vi + vc->pos_step };
-	int h;
+	size_t at[4];
+	int ok[4], h;
+	halo_indices(st, idx, n, p, i, j, at, ok);
 	for (h = 0; h < 4; h++) {
 		const fa_stored *a, *b;
 		uint16_t ea[4], eb[4];
