@@ -275,9 +275,11 @@ void fa_quadrant_layout(const flipaa_config *cfg, int i_odd, int j_odd, fa_qlayo
 		for (h = 0; h < 4; h++) {
 			out->halo_slot[h] = (uint8_t)nearest_slot(u, v, k + n1, hu[h], hv[h]);
 			out->halo_prim[h] = (uint8_t)nearest_slot(u, v, k, hu[h], hv[h]);
-			/* the quadrant of the pixel next to it (clamped into the pixel) */
-			out->halo_mask[h] = (uint8_t)(1u << quadrant_of(hu[h] < 0.0 ? 0.0 : (hu[h] > 1.0 ? 1.0 : hu[h]),
-			                                               hv[h] < 0.0 ? 0.0 : (hv[h] > 1.0 ? 1.0 : hv[h])));
+			/* clamped into the pixel, it is the corner where its line
+			 * (the pixel's border line) enters: the quadrant beside it */
+			out->halo_corner[h] = (uint8_t)quadrant_of(hu[h] < 0.0 ? 0.0 : (hu[h] > 1.0 ? 1.0 : hu[h]),
+			                                           hv[h] < 0.0 ? 0.0 : (hv[h] > 1.0 ? 1.0 : hv[h]));
+			out->halo_mask[h] = (uint8_t)(1u << out->halo_corner[h]);
 		}
 	}
 }

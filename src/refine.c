@@ -107,6 +107,72 @@ static unsigned halo_quadrants(const flipaa_frame *fr, const fa_qlayout *lay, co
 	return esc;
 }
 
+/* FLIPAA_FLAG_HALO's corner samples.  A halo sample that no sample of the
+ * pixel comes within the escalation threshold of saw something that reaches
+ * into the pixel, if at all, thinner than the pixel's samples can see: a
+ * sliver of light or shadow, a tiny emitter just over the border (HDR: one
+ * such sample can make the pixel white).  A halo sample lies on a border
+ * line of the pixel, so what it saw enters where that line does: at a
+ * corner (halo_corner), where one more sample looks, in a cell of
+ * FA_CORNER_CELL px (jittered within it).  Stock +AM2 sees these from the
+ * samples it keeps on the pixel's corners.  all[] holds every sample the
+ * pixel traced so far. */
+#define FA_CORNER_CELL 0.125
+static const double corner_u[4] = { 0.5 * FA_CORNER_CELL, 1.0 - 0.5 * FA_CORNER_CELL,
+                                    0.5 * FA_CORNER_CELL, 1.0 - 0.5 * FA_CORNER_CELL };
+static const double corner_v[4] = { 0.5 * FA_CORNER_CELL, 0.5 * FA_CORNER_CELL,
+                                    1.0 - 0.5 * FA_CORNER_CELL, 1.0 - 0.5 * FA_CORNER_CELL };
+
+static unsigned halo_corners(const flipaa_frame *fr, const fa_qlayout *lay, const fa_pixel *px,
+                             const fa_sample *const *all, int n)
+{
+	unsigned corners = 0;
+	int h, s;
+	if (!fa_halo_on(&fr->cfg))
+		return 0;
+	for (h = 0; h < 4; h++) {
+		const fa_sample *b = &px->halo[h];
+		int seen = 0;
+		if (!px->halo_ok[h] || b->bad)
+			continue;
+		for (s = 0; s < n && !seen; s++)
+			seen = !all[s]->bad && (uint64_t)fa_gradient(all[s]->e, b->e) <= fr->escalate_above;
+		if (!seen)
+			corners |= 1u << lay->halo_corner[h];
+	}
+	return corners;
+}
+
+/* Trace the corner samples of `corners` (one packet): smp[c] for each
+ * corner c in it, added to es. */
+static flipaa_status trace_corners(const flipaa_frame *fr, const fa_tracer *tr, const fa_pixel *px,
+                                   unsigned corners, fa_sample smp[4], fa_edge_set *es)
+{
+	fa_packet p;
+	int at[4], c, l, n = 0;
+	for (c = 0; c < 4; c++)
+		if ((corners >> c) & 1u)
+			at[n++] = c;
+	for (l = 0; l < 4; l++) {
+		if (l < n) {
+			set_refine_lane(fr, &p, l, px->i, px->j, 3, at[l], corner_u, corner_v, FA_CORNER_CELL);
+		} else {
+			p.valid[l] = 0;
+			p.x[l] = p.y[l] = 0.0;
+		}
+	}
+	if (fa_trace_packet(tr, &p, FLIPAA_RAYS_ESCALATE))
+		return FLIPAA_ERROR_ABORTED;
+	for (l = 0; l < n; l++) {
+		fa_fill_sample(fr, &smp[at[l]], &p, l);
+		if (es)
+			edge_add(es, px->i, px->j, &p, l, &smp[at[l]]);
+		if (smp[at[l]].bad)
+			tr->stats->nonfinite_samples++;
+	}
+	return FLIPAA_OK;
+}
+
 static unsigned rays_kind(int level)
 {
 	return level == 1 ? FLIPAA_RAYS_REFINE : FLIPAA_RAYS_ESCALATE;
@@ -198,7 +264,7 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 	const flipaa_config *cfg = &fr->cfg;
 	float first[FA_CH] = { 0, 0, 0, 0 }, second[FA_CH] = { 0, 0, 0, 0 };
 	fa_whole w;
-	fa_sample kept[16];
+	fa_sample kept[16 + 16];
 	fa_edge_set edge, *es = NULL;
 	flipaa_status st;
 	int ch, nkept = 0;
@@ -222,10 +288,34 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 	if (cfg->escalate != FLIPAA_REFINE_NONE && w.have_range &&
 	    ((uint64_t)fa_gradient(w.lo, w.hi) > fr->escalate_above || halo_whole(fr, px, kept, nkept)) &&
 	    !((cfg->flags & FLIPAA_FLAG_NOISE) && nkept > 0 && noise_like_pixel(px, kept, nkept))) {
-		st = whole_level(fr, tr, px->i, px->j, cfg->escalate, 2, second, &w, NULL, NULL, es);
+		st = whole_level(fr, tr, px->i, px->j, cfg->escalate, 2, second, &w,
+		                 fa_halo_on(cfg) ? kept : NULL, &nkept, es);
 		if (st != FLIPAA_OK)
 			return st;
 		out->escalated = 1;
+	}
+	if (fa_halo_on(cfg)) {
+		const fa_sample *all[4 + 16 + 16];
+		fa_sample corner[4];
+		unsigned corners;
+		int n = 0, s, c;
+		for (s = 0; s < px->k; s++)
+			all[n++] = px->prim[s];
+		for (s = 0; s < nkept; s++)
+			all[n++] = &kept[s];
+		corners = halo_corners(fr, &fr->quad[(px->i & 1) | ((px->j & 1) << 1)], px, all, n);
+		if (corners) {
+			st = trace_corners(fr, tr, px, corners, corner, es);
+			if (st != FLIPAA_OK)
+				return st;
+			for (c = 0; c < 4; c++) {
+				if (!((corners >> c) & 1u) || corner[c].bad)
+					continue;
+				for (ch = 0; ch < FA_CH; ch++)
+					second[ch] = second[ch] + corner[c].c[ch];
+				w.samples++;
+			}
+		}
 	}
 	for (ch = 0; ch < FA_CH; ch++)
 		out->sum[ch] = first[ch] + second[ch];
@@ -290,7 +380,7 @@ static unsigned quadrants_to_escalate(const flipaa_frame *fr, const fa_qlayout *
 
 /* Trace the points of `pattern` whose quadrant (quad[s]) is in `quadrants`
  * and add the finite ones to qs; level 1 also keeps every traced sample in
- * keep[s] (NULL at level 2).  Returns the number of points of the pattern. */
+ * keep[s] (may be NULL).  Returns the number of points of the pattern. */
 static flipaa_status quadrant_level(const flipaa_frame *fr, const fa_tracer *tr, int i, int j,
                                     flipaa_refine pattern, int level, const uint8_t *quad,
                                     unsigned quadrants, fa_sample *keep, fa_quad_sums *qs,
@@ -368,11 +458,12 @@ static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *t
 {
 	const flipaa_config *cfg = &fr->cfg;
 	const fa_qlayout *lay = &fr->quad[(px->i & 1) | ((px->j & 1) << 1)];
-	fa_sample first[16];
+	fa_sample first[16], second[16];
 	fa_edge_set edge, *es = NULL;
 	fa_quad_sums qs;
 	flipaa_status st;
-	int nfirst, nsecond;
+	unsigned esc = 0;
+	int nfirst, nsecond = 0;
 	(void)call; /* stateless */
 	memset(&qs, 0, sizeof qs);
 	out->escalated = 0;
@@ -385,13 +476,41 @@ static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *t
 	if (st != FLIPAA_OK)
 		return st;
 	if (cfg->escalate != FLIPAA_REFINE_NONE) {
-		unsigned esc = quadrants_to_escalate(fr, lay, px, first, nfirst);
+		esc = quadrants_to_escalate(fr, lay, px, first, nfirst);
 		if (esc) {
 			out->escalated = 1;
 			st = quadrant_level(fr, tr, px->i, px->j, cfg->escalate, 2, lay->quad2, esc,
-			                    NULL, &qs, &nsecond, es);
+			                    second, &qs, &nsecond, es);
 			if (st != FLIPAA_OK)
 				return st;
+		}
+	}
+	if (fa_halo_on(cfg)) {
+		const fa_sample *all[4 + 16 + 16];
+		fa_sample corner[4];
+		unsigned corners;
+		int n = 0, s, c, ch;
+		for (s = 0; s < px->k; s++)
+			all[n++] = px->prim[s];
+		for (s = 0; s < nfirst; s++)
+			all[n++] = &first[s];
+		for (s = 0; s < nsecond; s++)
+			if ((esc >> lay->quad2[s]) & 1u)
+				all[n++] = &second[s];
+		corners = halo_corners(fr, lay, px, all, n);
+		if (corners) {
+			st = trace_corners(fr, tr, px, corners, corner, es);
+			if (st != FLIPAA_OK)
+				return st;
+			/* a corner sample counts in its corner's quadrant */
+			for (c = 0; c < 4; c++) {
+				if (!((corners >> c) & 1u) || corner[c].bad)
+					continue;
+				for (ch = 0; ch < FA_CH; ch++)
+					qs.sum[c][ch] = qs.sum[c][ch] + corner[c].c[ch];
+				qs.n[c]++;
+				qs.samples++;
+			}
 		}
 	}
 	combine_quadrants(&qs, out);
