@@ -96,11 +96,15 @@ static void traced_once(void)
  * it is P's 2x2 block mate, P is refined (the block is) and without the
  * halo keeps its seven samples; where the neighbour is in the next block,
  * P is not refined at all without the halo.  With it, P is refined either
- * way and escalates the one quadrant beside the disc. */
+ * way and escalates the one quadrant beside the disc.  The disc also covers
+ * the corner of P where the halo sample's line enters it: where none of the
+ * quadrant's four N-rooks samples sees the disc, one corner sample does,
+ * so P is never black. */
 typedef struct disc {
 	double x, y, r;
 	int pi, pj;            /* P */
 	int esc_in_p, esc_out; /* escalation rays inside P: in the quadrant, elsewhere */
+	int lit_in_p;          /* of those in the quadrant, the ones inside the disc */
 	int qx, qy;            /* the quadrant wanted */
 } disc;
 
@@ -117,9 +121,10 @@ static int disc_trace(const flipaa_trace_args *a)
 		a->f[l] = a->t[l] = 0.0f;
 		if (a->kind == FLIPAA_RAYS_ESCALATE && fabs(a->x[l] - d->pi) < 0.5 && fabs(a->y[l] - d->pj) < 0.5) {
 			int qx = a->x[l] > d->pi, qy = a->y[l] > d->pj;
-			if (qx == d->qx && qy == d->qy)
+			if (qx == d->qx && qy == d->qy) {
 				d->esc_in_p++;
-			else
+				d->lit_in_p += v > 0.0f;
+			} else
 				d->esc_out++;
 		}
 	}
@@ -129,7 +134,7 @@ static int disc_trace(const flipaa_trace_args *a)
 static void halo(void)
 {
 	enum { W = 16, H = 16 };
-	int par, h, with;
+	int par, h, with, corner_cases = 0;
 	for (par = 0; par < 4; par++)
 		for (h = 0; h < 4; h++) {
 			const int pi = 6 + (par & 1), pj = 6 + (par >> 1);
@@ -145,7 +150,7 @@ static void halo(void)
 				flipaa_config cfg;
 				float img[W * H * 5];
 				uint8_t counts[W * H];
-				disc d = { hx, hy, 0.6, pi, pj, 0, 0, hx > pi, hy > pj };
+				disc d = { hx, hy, 0.6, pi, pj, 0, 0, 0, hx > pi, hy > pj };
 				flipaa_config_preset(&cfg, FLIPAA_PRESET_FAST);
 				cfg.jitter = 0.0;
 				if (!with)
@@ -154,18 +159,36 @@ static void halo(void)
 				counts7[with] = counts[pj * W + pi];
 				if (with) {
 					/* refined (by its block, or by the halo) and escalated:
-					 * the four N-rooks samples of that quadrant */
-					CHECK(counts[pj * W + pi] == 3 + 4 + 4);
-					CHECK(d.esc_in_p == 4 && d.esc_out == 0);
+					 * the four N-rooks samples of that quadrant, and the
+					 * corner sample where none of them saw the disc */
+					const int corner = d.esc_in_p == 5;
+					corner_cases += corner;
+					CHECK(counts[pj * W + pi] == 3 + 4 + 4 + corner);
+					CHECK((d.esc_in_p == 4 || corner) && d.esc_out == 0);
+					CHECK(corner ? d.lit_in_p == 1 : d.lit_in_p > 0);
+					CHECK(img[(pj * W + pi) * 5] > 0.0f);
 				} else {
 					CHECK(counts[pj * W + pi] == (inward ? 3 + 4 : 3));
 					CHECK(d.esc_in_p == 0 && d.esc_out == 0);
 				}
 			}
+			{
+				/* high escalates the whole pixel (16 N-rooks), which may
+				 * all miss the disc too: the corner sample sees it */
+				flipaa_config cfg;
+				float img[W * H * 5];
+				disc d = { hx, hy, 0.6, pi, pj, 0, 0, 0, hx > pi, hy > pj };
+				flipaa_config_preset(&cfg, FLIPAA_PRESET_HIGH);
+				cfg.jitter = 0.0;
+				CHECK_STATUS(tu_render(&cfg, W, H, NULL, 5, 3, disc_trace, &d, img, NULL, NULL, NULL), FLIPAA_OK);
+				CHECK(img[(pj * W + pi) * 5] > 0.0f);
+			}
 			if (tu_failures != failed)
 				fprintf(stderr, "halo: P (%d, %d), halo sample %d at (%g, %g): counts %d without, %d with\n",
 				        pi, pj, h, hx, hy, counts7[0], counts7[1]);
 		}
+	/* the disc reaches some of P's N-rooks samples, not all of them */
+	CHECK(corner_cases > 0 && corner_cases < 16);
 }
 
 /* ---- identical images for any tiling, thread count and order ------------ */
