@@ -287,10 +287,11 @@ typedef enum flipaa_threshold_mode {
                                       with FLIPAA_FLAG_TEXTURE_GRADIENT).  A
                                       feature that the pixel's own samples
                                       miss while its neighbour's see it.
-                                      Where after that no sample of the
-                                      pixel comes within the threshold of a
-                                      halo sample, one more sample looks in
-                                      the corner where that sample's line
+                                      With FLIPAA_FLAG_QUADRANTS, where
+                                      after that no sample of the pixel
+                                      comes within the threshold of a halo
+                                      sample, one more sample looks in the
+                                      corner where that sample's line
                                       enters the pixel (a cell of 1/8
                                       pixel): a sliver or a tiny emitter
                                       just over the border.  The store then also holds those

@@ -172,17 +172,6 @@ static void halo(void)
 					CHECK(d.esc_in_p == 0 && d.esc_out == 0);
 				}
 			}
-			{
-				/* high escalates the whole pixel (16 N-rooks), which may
-				 * all miss the disc too: the corner sample sees it */
-				flipaa_config cfg;
-				float img[W * H * 5];
-				disc d = { hx, hy, 0.6, pi, pj, 0, 0, 0, hx > pi, hy > pj };
-				flipaa_config_preset(&cfg, FLIPAA_PRESET_HIGH);
-				cfg.jitter = 0.0;
-				CHECK_STATUS(tu_render(&cfg, W, H, NULL, 5, 3, disc_trace, &d, img, NULL, NULL, NULL), FLIPAA_OK);
-				CHECK(img[(pj * W + pi) * 5] > 0.0f);
-			}
 			if (tu_failures != failed)
 				fprintf(stderr, "halo: P (%d, %d), halo sample %d at (%g, %g): counts %d without, %d with\n",
 				        pi, pj, h, hx, hy, counts7[0], counts7[1]);
