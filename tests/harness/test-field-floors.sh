@@ -24,11 +24,11 @@ check_floors <<'FLOORS' || status=$?
 # source method psnr_floor rays_ceiling
 Checkered_plane-80x60-s8 paper-tri      22.31   2.2789
 Checkered_plane-80x60-s8 paper-quad     25.40   6.3062
-Checkered_plane-80x60-s8 fast           29.60   5.6602
+Checkered_plane-80x60-s8 fast           29.65   5.7256
 Checkered_plane-80x60-s8 high           31.80   8.1541
 shadows-80x60-s8 paper-tri      42.20   2.1616
 shadows-80x60-s8 paper-quad     47.07   5.9050
-shadows-80x60-s8 fast           46.81   3.0558
+shadows-80x60-s8 fast           47.18   3.0949
 shadows-80x60-s8 high           46.91   4.2670
 bwstripe-80x60-s8 paper-tri      12.86   4.1064
 bwstripe-80x60-s8 paper-quad     16.85  14.4458
