@@ -287,14 +287,16 @@ typedef enum flipaa_threshold_mode {
                                       with FLIPAA_FLAG_TEXTURE_GRADIENT).  A
                                       feature that the pixel's own samples
                                       miss while its neighbour's see it.
-                                      With FLIPAA_FLAG_QUADRANTS, where
-                                      after that no sample of the pixel
-                                      comes within the threshold of a halo
-                                      sample, one more sample looks in the
-                                      corner where that sample's line
+                                      Where after that no sample of the
+                                      pixel comes within the threshold of a
+                                      halo sample, one more sample looks in
+                                      the corner where that sample's line
                                       enters the pixel (a cell of 1/8
                                       pixel): a sliver or a tiny emitter
-                                      just over the border.  The store then also holds those
+                                      just over the border.  Without
+                                      FLIPAA_FLAG_QUADRANTS a pixel that
+                                      only its halo refined escalates only
+                                      for its own samples' range.  The store then also holds those
                                       neighbour samples of the pixels on a
                                       window's or tile's border (a ring one
                                       pixel wide, inside the image).  No

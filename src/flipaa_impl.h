@@ -562,6 +562,9 @@ typedef struct fa_pixel {
 	 * outside (FA_HALO_*), halo_ok[h] where the image has one */
 	fa_sample halo[4];
 	uint8_t halo_ok[4];
+	/* FLIPAA_FLAG_HALO: refined only because of its halo (its block
+	 * left it alone) */
+	uint8_t by_halo;
 } fa_pixel;
 /* The halo of pixel (i, j) (FLIPTRI): the H samples at positions i - 1 and
  * i + 1 of its own H line, the V samples at positions j - 1 and j + 1 of

@@ -116,10 +116,7 @@ static unsigned halo_quadrants(const flipaa_frame *fr, const fa_qlayout *lay, co
  * corner (halo_corner), where one more sample looks, in a cell of
  * FA_CORNER_CELL px (jittered within it).  Stock +AM2 sees these from the
  * samples it keeps on the pixel's corners.  all[] holds every sample the
- * pixel traced so far.  Only the quadrant strategy (fast) traces them:
- * high's whole-pixel escalation with them measured better at 320x240 and
- * 640x480 but lost the check scenes' median against stock at 160x120
- * (thin_wires, HACKING). */
+ * pixel traced so far. */
 #define FA_CORNER_CELL 0.125
 static const double corner_u[4] = { 0.5 * FA_CORNER_CELL, 1.0 - 0.5 * FA_CORNER_CELL,
                                     0.5 * FA_CORNER_CELL, 1.0 - 0.5 * FA_CORNER_CELL };
@@ -267,7 +264,7 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 	const flipaa_config *cfg = &fr->cfg;
 	float first[FA_CH] = { 0, 0, 0, 0 }, second[FA_CH] = { 0, 0, 0, 0 };
 	fa_whole w;
-	fa_sample kept[16];
+	fa_sample kept[16 + 16];
 	fa_edge_set edge, *es = NULL;
 	flipaa_status st;
 	int ch, nkept = 0;
@@ -287,14 +284,43 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 		return st;
 	/* escalate when the range of the samples so far (the gradient between
 	 * their per-channel lows and highs) exceeds the escalation threshold,
-	 * or (FLIPAA_FLAG_HALO) a neighbour's sample beside the pixel differs */
+	 * or (FLIPAA_FLAG_HALO) a neighbour's sample beside the pixel differs;
+	 * not for that alone in a pixel that only its halo refined (its block
+	 * left it alone): what lies beyond its border reaches it, if at all,
+	 * at a corner, which the corner samples see without the 16 rays of the
+	 * whole pixel (HACKING, "The halo") */
 	if (cfg->escalate != FLIPAA_REFINE_NONE && w.have_range &&
-	    ((uint64_t)fa_gradient(w.lo, w.hi) > fr->escalate_above || halo_whole(fr, px, kept, nkept)) &&
+	    ((uint64_t)fa_gradient(w.lo, w.hi) > fr->escalate_above ||
+	     (!px->by_halo && halo_whole(fr, px, kept, nkept))) &&
 	    !((cfg->flags & FLIPAA_FLAG_NOISE) && nkept > 0 && noise_like_pixel(px, kept, nkept))) {
-		st = whole_level(fr, tr, px->i, px->j, cfg->escalate, 2, second, &w, NULL, NULL, es);
+		st = whole_level(fr, tr, px->i, px->j, cfg->escalate, 2, second, &w,
+		                 fa_halo_on(cfg) ? kept : NULL, &nkept, es);
 		if (st != FLIPAA_OK)
 			return st;
 		out->escalated = 1;
+	}
+	if (fa_halo_on(cfg)) {
+		const fa_sample *all[4 + 16 + 16];
+		fa_sample corner[4];
+		unsigned corners;
+		int n = 0, s, c;
+		for (s = 0; s < px->k; s++)
+			all[n++] = px->prim[s];
+		for (s = 0; s < nkept; s++)
+			all[n++] = &kept[s];
+		corners = halo_corners(fr, &fr->quad[(px->i & 1) | ((px->j & 1) << 1)], px, all, n);
+		if (corners) {
+			st = trace_corners(fr, tr, px, corners, corner, es);
+			if (st != FLIPAA_OK)
+				return st;
+			for (c = 0; c < 4; c++) {
+				if (!((corners >> c) & 1u) || corner[c].bad)
+					continue;
+				for (ch = 0; ch < FA_CH; ch++)
+					second[ch] = second[ch] + corner[c].c[ch];
+				w.samples++;
+			}
+		}
 	}
 	for (ch = 0; ch < FA_CH; ch++)
 		out->sum[ch] = first[ch] + second[ch];

@@ -198,6 +198,7 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 				continue;
 		}
 		gather_refined(fr, st, tile->x0 + p, j, p, tw, k, sc, &px, full);
+		px.by_halo = !(drow[p] & FA_DECIDE_REFINE);
 		finite_prims = (int)sc->count[p];
 		memset(&ref, 0, sizeof ref);
 		tr->stats->pixels_refined++;

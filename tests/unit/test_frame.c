@@ -172,6 +172,25 @@ static void halo(void)
 					CHECK(d.esc_in_p == 0 && d.esc_out == 0);
 				}
 			}
+			{
+				/* high: where P's block refined it, the halo escalates the
+				 * whole pixel (16 N-rooks, and the corner sample where none
+				 * of them sees the disc); where only the halo refines P, its
+				 * four RGSS samples (none reaches the disc) and the corner
+				 * sample, which sees it */
+				flipaa_config cfg;
+				float img[W * H * 5];
+				uint8_t counts[W * H];
+				disc d = { hx, hy, 0.6, pi, pj, 0, 0, 0, hx > pi, hy > pj };
+				flipaa_config_preset(&cfg, FLIPAA_PRESET_HIGH);
+				cfg.jitter = 0.0;
+				CHECK_STATUS(tu_render(&cfg, W, H, NULL, 5, 3, disc_trace, &d, img, counts, NULL, NULL), FLIPAA_OK);
+				CHECK(img[(pj * W + pi) * 5] > 0.0f);
+				if (inward)
+					CHECK(counts[pj * W + pi] == 3 + 4 + 16 || counts[pj * W + pi] == 3 + 4 + 16 + 1);
+				else
+					CHECK(counts[pj * W + pi] == 3 + 4 + 1);
+			}
 			if (tu_failures != failed)
 				fprintf(stderr, "halo: P (%d, %d), halo sample %d at (%g, %g): counts %d without, %d with\n",
 				        pi, pj, h, hx, hy, counts7[0], counts7[1]);
