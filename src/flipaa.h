@@ -293,7 +293,10 @@ typedef enum flipaa_threshold_mode {
                                       the corner where that sample's line
                                       enters the pixel (a cell of 1/8
                                       pixel): a sliver or a tiny emitter
-                                      just over the border.  Without
+                                      just over the border (with equal
+                                      weights, without FLIPAA_FLAG_QUADRANTS,
+                                      it weighs only where it differs from
+                                      all of them).  Without
                                       FLIPAA_FLAG_QUADRANTS a pixel that
                                       only its halo refined escalates only
                                       for its own samples' range.  The store then also holds those
@@ -452,7 +455,8 @@ typedef struct flipaa_stats {
 	uint64_t pixels;            /* pixels resolved */
 	uint64_t primary_rays;      /* primary rays traced */
 	uint64_t refine_rays;       /* first-level extra rays */
-	uint64_t escalate_rays;     /* second-level extra rays */
+	uint64_t escalate_rays;     /* second-level extra rays (FLIPAA_FLAG_HALO's
+	                               corner samples included) */
 	uint64_t packets;           /* packets handed to the callback */
 	uint64_t active_lanes;      /* sum of active lanes over those packets */
 	uint64_t pixels_refined;    /* pixels that got first-level samples */

@@ -123,23 +123,27 @@ static const double corner_u[4] = { 0.5 * FA_CORNER_CELL, 1.0 - 0.5 * FA_CORNER_
 static const double corner_v[4] = { 0.5 * FA_CORNER_CELL, 0.5 * FA_CORNER_CELL,
                                     1.0 - 0.5 * FA_CORNER_CELL, 1.0 - 0.5 * FA_CORNER_CELL };
 
+/* Whether one of the samples all[0..n-1] comes within the escalation
+ * threshold of b. */
+static int seen_by(const flipaa_frame *fr, const fa_sample *const *all, int n, const fa_sample *b)
+{
+	int s;
+	for (s = 0; s < n; s++)
+		if (!all[s]->bad && (uint64_t)fa_gradient(all[s]->e, b->e) <= fr->escalate_above)
+			return 1;
+	return 0;
+}
+
 static unsigned halo_corners(const flipaa_frame *fr, const fa_qlayout *lay, const fa_pixel *px,
                              const fa_sample *const *all, int n)
 {
 	unsigned corners = 0;
-	int h, s;
+	int h;
 	if (!fa_halo_on(&fr->cfg))
 		return 0;
-	for (h = 0; h < 4; h++) {
-		const fa_sample *b = &px->halo[h];
-		int seen = 0;
-		if (!px->halo_ok[h] || b->bad)
-			continue;
-		for (s = 0; s < n && !seen; s++)
-			seen = !all[s]->bad && (uint64_t)fa_gradient(all[s]->e, b->e) <= fr->escalate_above;
-		if (!seen)
+	for (h = 0; h < 4; h++)
+		if (px->halo_ok[h] && !px->halo[h].bad && !seen_by(fr, all, n, &px->halo[h]))
 			corners |= 1u << lay->halo_corner[h];
-	}
 	return corners;
 }
 
@@ -267,7 +271,7 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 	fa_sample kept[16 + 16];
 	fa_edge_set edge, *es = NULL;
 	flipaa_status st;
-	int ch, nkept = 0;
+	int ch, nkept = 0, unweighed = 0;
 	(void)call; /* stateless */
 	w.samples = 0;
 	w.have_range = px->have_range;
@@ -313,9 +317,18 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 			st = trace_corners(fr, tr, px, corners, corner, es);
 			if (st != FLIPAA_OK)
 				return st;
+			/* with equal weights a corner sample that agrees with one
+			 * of the others only pulls the pixel towards its corner
+			 * (granite_bumps, +ATfixed +A0.03: -0.43 dB in playback);
+			 * it weighs where it saw what none of them did (the sample
+			 * map counts it either way: it was traced) */
 			for (c = 0; c < 4; c++) {
 				if (!((corners >> c) & 1u) || corner[c].bad)
 					continue;
+				if (seen_by(fr, all, n, &corner[c])) {
+					unweighed++;
+					continue;
+				}
 				for (ch = 0; ch < FA_CH; ch++)
 					second[ch] = second[ch] + corner[c].c[ch];
 				w.samples++;
@@ -325,7 +338,7 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 	for (ch = 0; ch < FA_CH; ch++)
 		out->sum[ch] = first[ch] + second[ch];
 	out->weight = (float)w.samples;
-	out->samples = w.samples;
+	out->samples = w.samples + unweighed;
 	if (es)
 		edge_result(es, out);
 	return FLIPAA_OK;

@@ -322,12 +322,17 @@ static int fz_tile_untouched(const fz_run *r, const flipaa_rect *t)
 /* FLIPAA_FLAG_HALO (where it applies: FLIPTRI, RGSS-4 or N-rooks, an
  * escalation) adds the H samples one position outside the window on every
  * H line and the V samples one outside on every V line, inside the image */
+static int fz_halo(const flipaa_config *cfg)
+{
+	return (cfg->flags & FLIPAA_FLAG_HALO) && cfg->primary == FLIPAA_PRIMARY_FLIPTRI &&
+	       (cfg->refine == FLIPAA_REFINE_RGSS4 || cfg->refine == FLIPAA_REFINE_NROOKS16) &&
+	       cfg->escalate != FLIPAA_REFINE_NONE;
+}
+
 static uint64_t fz_halo_ring(const flipaa_config *cfg, const flipaa_rect *w, int W, int H)
 {
 	uint64_t hl, vl;
-	if (!(cfg->flags & FLIPAA_FLAG_HALO) || cfg->primary != FLIPAA_PRIMARY_FLIPTRI ||
-	    (cfg->refine != FLIPAA_REFINE_RGSS4 && cfg->refine != FLIPAA_REFINE_NROOKS16) ||
-	    cfg->escalate == FLIPAA_REFINE_NONE)
+	if (!fz_halo(cfg))
 		return 0;
 	hl = (uint64_t)((w->y1 >> 1) - ((w->y0 + 1) >> 1) + 1);
 	vl = (uint64_t)((w->x1 >> 1) - ((w->x0 + 1) >> 1) + 1);
@@ -498,14 +503,20 @@ static flipaa_status fz_render_frame(fz_run *r)
 				FZ_CHECK(s.escalate_rays <= s.pixels_escalated * (uint64_t)(side * side - 9));
 			} else if (s.refine_rays != s.pixels_refined * (uint64_t)fz_points(cfg->refine)) {
 				FZ_CHECK(!"refine_rays == pixels_refined x pattern points");
-			} else if (cfg->flags & FLIPAA_FLAG_QUADRANTS) {
-				/* one to four quadrants' quarter of the pattern each */
-				uint64_t quarter = (uint64_t)fz_points(cfg->escalate) / 4;
-				FZ_CHECK(s.escalate_rays <= s.pixels_escalated * 4 * quarter);
-				FZ_CHECK(s.escalate_rays >= s.pixels_escalated * quarter);
-				FZ_CHECK(quarter == 0 || s.escalate_rays % quarter == 0);
 			} else {
-				FZ_CHECK(s.escalate_rays == s.pixels_escalated * (uint64_t)fz_points(cfg->escalate));
+				/* the halo's corner samples: up to one per corner of a
+				 * refined pixel, counted as escalation rays */
+				const uint64_t corners = fz_halo(cfg) ? 4 * s.pixels_refined : 0;
+				if (cfg->flags & FLIPAA_FLAG_QUADRANTS) {
+					/* one to four quadrants' quarter of the pattern each */
+					uint64_t quarter = (uint64_t)fz_points(cfg->escalate) / 4;
+					FZ_CHECK(s.escalate_rays <= s.pixels_escalated * 4 * quarter + corners);
+					FZ_CHECK(s.escalate_rays >= s.pixels_escalated * quarter);
+					FZ_CHECK(corners || quarter == 0 || s.escalate_rays % quarter == 0);
+				} else {
+					FZ_CHECK(s.escalate_rays >= s.pixels_escalated * (uint64_t)fz_points(cfg->escalate));
+					FZ_CHECK(s.escalate_rays <= s.pixels_escalated * (uint64_t)fz_points(cfg->escalate) + corners);
+				}
 			}
 			if (!frame_mode)
 				FZ_CHECK(s.primary_rays >= flipaa_unique_primary_samples(cfg->primary, t));
