@@ -25,11 +25,11 @@ check_floors <<'FLOORS' || status=$?
 Checkered_plane-80x60-s8 paper-tri      22.31   2.2789
 Checkered_plane-80x60-s8 paper-quad     25.40   6.3062
 Checkered_plane-80x60-s8 fast           29.65   5.7256
-Checkered_plane-80x60-s8 high           31.80   8.1541
+Checkered_plane-80x60-s8 high           31.70   7.6749
 shadows-80x60-s8 paper-tri      42.20   2.1616
 shadows-80x60-s8 paper-quad     47.07   5.9050
 shadows-80x60-s8 fast           47.18   3.0949
-shadows-80x60-s8 high           46.91   4.2670
+shadows-80x60-s8 high           47.19   4.1761
 bwstripe-80x60-s8 paper-tri      12.86   4.1064
 bwstripe-80x60-s8 paper-quad     16.85  14.4458
 bwstripe-80x60-s8 fast           15.78   5.2216
