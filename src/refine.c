@@ -147,15 +147,20 @@ static unsigned halo_corners(const flipaa_frame *fr, const fa_qlayout *lay, cons
 	return corners;
 }
 
-/* Trace the corner samples of `corners` (one packet): smp[c] for each
- * corner c in it, added to es. */
-static flipaa_status trace_corners(const flipaa_frame *fr, const fa_tracer *tr, const fa_pixel *px,
-                                   unsigned corners, fa_sample smp[4], fa_edge_set *es)
+/* The corner samples of a refined pixel whose samples so far are
+ * all[0..nall-1]: *corners gets the corners halo_corners names, smp[c] the
+ * sample traced in each corner c of them (one packet), added to es. */
+static flipaa_status look_in_corners(const flipaa_frame *fr, const fa_tracer *tr, const fa_pixel *px,
+                                     const fa_qlayout *lay, const fa_sample *const *all, int nall,
+                                     unsigned *corners, fa_sample smp[4], fa_edge_set *es)
 {
 	fa_packet p;
 	int at[4], c, l, n = 0;
+	*corners = halo_corners(fr, lay, px, all, nall);
+	if (!*corners)
+		return FLIPAA_OK;
 	for (c = 0; c < 4; c++)
-		if ((corners >> c) & 1u)
+		if ((*corners >> c) & 1u)
 			at[n++] = c;
 	for (l = 0; l < 4; l++) {
 		if (l < n) {
@@ -312,27 +317,25 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 			all[n++] = px->prim[s];
 		for (s = 0; s < nkept; s++)
 			all[n++] = &kept[s];
-		corners = halo_corners(fr, &fr->quad[(px->i & 1) | ((px->j & 1) << 1)], px, all, n);
-		if (corners) {
-			st = trace_corners(fr, tr, px, corners, corner, es);
-			if (st != FLIPAA_OK)
-				return st;
-			/* with equal weights a corner sample that agrees with one
-			 * of the others only pulls the pixel towards its corner
-			 * (granite_bumps, +ATfixed +A0.03: -0.43 dB in playback);
-			 * it weighs where it saw what none of them did (the sample
-			 * map counts it either way: it was traced) */
-			for (c = 0; c < 4; c++) {
-				if (!((corners >> c) & 1u) || corner[c].bad)
-					continue;
-				if (seen_by(fr, all, n, &corner[c])) {
-					unweighed++;
-					continue;
-				}
-				for (ch = 0; ch < FA_CH; ch++)
-					second[ch] = second[ch] + corner[c].c[ch];
-				w.samples++;
+		st = look_in_corners(fr, tr, px, &fr->quad[(px->i & 1) | ((px->j & 1) << 1)], all, n,
+		                     &corners, corner, es);
+		if (st != FLIPAA_OK)
+			return st;
+		/* with equal weights a corner sample that agrees with one
+		 * of the others only pulls the pixel towards its corner
+		 * (granite_bumps, +ATfixed +A0.03: -0.43 dB in playback);
+		 * it weighs where it saw what none of them did (the sample
+		 * map counts it either way: it was traced) */
+		for (c = 0; c < 4; c++) {
+			if (!((corners >> c) & 1u) || corner[c].bad)
+				continue;
+			if (seen_by(fr, all, n, &corner[c])) {
+				unweighed++;
+				continue;
 			}
+			for (ch = 0; ch < FA_CH; ch++)
+				second[ch] = second[ch] + corner[c].c[ch];
+			w.samples++;
 		}
 	}
 	for (ch = 0; ch < FA_CH; ch++)
@@ -515,20 +518,17 @@ static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *t
 		for (s = 0; s < nsecond; s++)
 			if ((esc >> lay->quad2[s]) & 1u)
 				all[n++] = &second[s];
-		corners = halo_corners(fr, lay, px, all, n);
-		if (corners) {
-			st = trace_corners(fr, tr, px, corners, corner, es);
-			if (st != FLIPAA_OK)
-				return st;
-			/* a corner sample counts in its corner's quadrant */
-			for (c = 0; c < 4; c++) {
-				if (!((corners >> c) & 1u) || corner[c].bad)
-					continue;
-				for (ch = 0; ch < FA_CH; ch++)
-					qs.sum[c][ch] = qs.sum[c][ch] + corner[c].c[ch];
-				qs.n[c]++;
-				qs.samples++;
-			}
+		st = look_in_corners(fr, tr, px, lay, all, n, &corners, corner, es);
+		if (st != FLIPAA_OK)
+			return st;
+		/* a corner sample counts in its corner's quadrant */
+		for (c = 0; c < 4; c++) {
+			if (!((corners >> c) & 1u) || corner[c].bad)
+				continue;
+			for (ch = 0; ch < FA_CH; ch++)
+				qs.sum[c][ch] = qs.sum[c][ch] + corner[c].c[ch];
+			qs.n[c]++;
+			qs.samples++;
 		}
 	}
 	combine_quadrants(&qs, out);
