@@ -217,11 +217,10 @@ typedef struct fa_qlayout {
 	uint8_t quad1[16];   /* quadrant of each first-level sample */
 	uint8_t quad2[16];   /* quadrant of each escalation sample */
 	/* FLIPAA_FLAG_HALO: per halo sample (FA_HALO_*), the slot of the
-	 * pixel's sample nearest to it (of all seven; of the primaries alone),
-	 * the one quadrant it lies beside (a bit) and the corner of the pixel
-	 * where its line enters (0..3, numbered as the quadrants: that
-	 * quadrant's corner) */
-	uint8_t halo_slot[4], halo_prim[4], halo_mask[4], halo_corner[4];
+	 * pixel's sample nearest to it (of all seven; of the primaries alone)
+	 * and the corner of the pixel where its line enters (0..3, numbered as
+	 * the quadrants: the one quadrant it lies beside) */
+	uint8_t halo_slot[4], halo_prim[4], halo_corner[4];
 } fa_qlayout;
 /* patterns.c: the layout of pixel parity (i & 1, j & 1). */
 void fa_quadrant_layout(const flipaa_config *cfg, int i_odd, int j_odd, fa_qlayout *out);

@@ -279,7 +279,6 @@ void fa_quadrant_layout(const flipaa_config *cfg, int i_odd, int j_odd, fa_qlayo
 			 * (the pixel's border line) enters: the quadrant beside it */
 			out->halo_corner[h] = (uint8_t)quadrant_of(hu[h] < 0.0 ? 0.0 : (hu[h] > 1.0 ? 1.0 : hu[h]),
 			                                           hv[h] < 0.0 ? 0.0 : (hv[h] > 1.0 ? 1.0 : hv[h]));
-			out->halo_mask[h] = (uint8_t)(1u << out->halo_corner[h]);
 		}
 	}
 }

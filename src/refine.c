@@ -102,7 +102,7 @@ static unsigned halo_quadrants(const flipaa_frame *fr, const fa_qlayout *lay, co
 		const fa_sample *a = all[lay->halo_slot[h]], *b = &px->halo[h];
 		if (px->halo_ok[h] && !a->bad && !b->bad &&
 		    (uint64_t)fa_gradient(a->e, b->e) > fr->escalate_above)
-			esc |= lay->halo_mask[h];
+			esc |= 1u << lay->halo_corner[h];
 	}
 	return esc;
 }
