@@ -131,9 +131,26 @@ static int disc_trace(const flipaa_trace_args *a)
 	return 0;
 }
 
+enum { DISC_W = 16, DISC_H = 16 };
+
+/* Render `preset` without jitter and without the flags `off` on a
+ * DISC_W x DISC_H frame with the disc of radius 0.6 at (x, y); P is
+ * pixel (pi, pj), the quadrant wanted the one towards the disc. */
+static void disc_render(flipaa_preset preset, unsigned off, double x, double y, int pi, int pj,
+                        disc *d, float *img, uint8_t *counts)
+{
+	flipaa_config cfg;
+	const disc z = { x, y, 0.6, pi, pj, 0, 0, 0, x > pi, y > pj };
+	*d = z;
+	flipaa_config_preset(&cfg, preset);
+	cfg.jitter = 0.0;
+	cfg.flags &= ~off;
+	CHECK_STATUS(tu_render(&cfg, DISC_W, DISC_H, NULL, 5, 3, disc_trace, d, img, counts, NULL, NULL), FLIPAA_OK);
+}
+
 static void halo(void)
 {
-	enum { W = 16, H = 16 };
+	enum { W = DISC_W, H = DISC_H };
 	int par, h, with, corner_cases = 0;
 	for (par = 0; par < 4; par++)
 		for (h = 0; h < 4; h++) {
@@ -147,15 +164,10 @@ static void halo(void)
 			hx = (h < 2 ? pi - 0.5 + u[0] + (h ? 1.0 : -1.0) : pi - 0.5 + u[1]);
 			hy = (h < 2 ? pj - 0.5 + v[0] : pj - 0.5 + v[1] + (h == 3 ? 1.0 : -1.0));
 			for (with = 0; with < 2; with++) {
-				flipaa_config cfg;
 				float img[W * H * 5];
 				uint8_t counts[W * H];
-				disc d = { hx, hy, 0.6, pi, pj, 0, 0, 0, hx > pi, hy > pj };
-				flipaa_config_preset(&cfg, FLIPAA_PRESET_FAST);
-				cfg.jitter = 0.0;
-				if (!with)
-					cfg.flags &= ~FLIPAA_FLAG_HALO;
-				CHECK_STATUS(tu_render(&cfg, W, H, NULL, 5, 3, disc_trace, &d, img, counts, NULL, NULL), FLIPAA_OK);
+				disc d;
+				disc_render(FLIPAA_PRESET_FAST, with ? 0u : FLIPAA_FLAG_HALO, hx, hy, pi, pj, &d, img, counts);
 				counts7[with] = counts[pj * W + pi];
 				if (with) {
 					/* refined (by its block, or by the halo) and escalated:
@@ -178,13 +190,10 @@ static void halo(void)
 				 * of them sees the disc); where only the halo refines P, its
 				 * four RGSS samples (none reaches the disc) and the corner
 				 * sample, which sees it */
-				flipaa_config cfg;
 				float img[W * H * 5];
 				uint8_t counts[W * H];
-				disc d = { hx, hy, 0.6, pi, pj, 0, 0, 0, hx > pi, hy > pj };
-				flipaa_config_preset(&cfg, FLIPAA_PRESET_HIGH);
-				cfg.jitter = 0.0;
-				CHECK_STATUS(tu_render(&cfg, W, H, NULL, 5, 3, disc_trace, &d, img, counts, NULL, NULL), FLIPAA_OK);
+				disc d;
+				disc_render(FLIPAA_PRESET_HIGH, 0u, hx, hy, pi, pj, &d, img, counts);
 				CHECK(img[(pj * W + pi) * 5] > 0.0f);
 				if (inward)
 					CHECK(counts[pj * W + pi] == 3 + 4 + 16 || counts[pj * W + pi] == 3 + 4 + 16 + 1);
