@@ -102,8 +102,11 @@
  * library's own allocator) the store's pages that no row still to render
  * reads are given back to the system (madvise) as the rows before the first
  * unfinished one complete, so a render from the top down holds a shrinking
- * store beside the renderer's growing image; a tile over rows already
- * rendered in full is refused (FLIPAA_ERROR_RECT) instead of reading them.
+ * store beside the renderer's growing image; a tile whose first row is one
+ * of the leading rows already rendered in full is refused
+ * (FLIPAA_ERROR_RECT) instead of reading them.  A row counts the pixels its
+ * tiles rendered, so overlapping tiles (outside the contract) can make it
+ * count as full early.
  * Every frame with a gamma other than 1 also keeps its encoding table
  * (under 1 MB, every mode).
  * The first-hit signals (FLIPAA_FLAGS_SIGNALS) add FLIPAA_SIGNAL_BYTES (8)

@@ -25,7 +25,38 @@ typedef struct fa_slot {
 	flipaa_rect win;
 	int done;        /* FRAME: finish_presample succeeded */
 	int measured;    /* a mean exists */
+	int *row_px;     /* FRAME mode: pixels of each window row rendered so far */
 } fa_slot;
+
+static void fa_slot_clear(fa_slot *sl)
+{
+	flipaa_frame_destroy(sl->f);
+	sl->f = NULL;
+	free(sl->row_px);
+	sl->row_px = NULL;
+}
+
+/* FRAME mode gives the store back as rows complete (on Linux, with the
+ * library's allocator, which these frames use), so a tile whose first row
+ * lies in the leading rows rendered in full is refused (FLIPAA_ERROR_RECT).
+ * A row's count is of the pixels its tiles rendered, overlaps (outside
+ * the contract) counted twice, as flipaa.h says. */
+static int fa_over_done_rows(const fa_slot *sl, const flipaa_rect *t)
+{
+#if defined(__linux__)
+	int r, w = sl->win.x1 - sl->win.x0;
+	if (!sl->row_px)
+		return 0;
+	for (r = 0; r <= t->y0 - sl->win.y0; r++)
+		if (sl->row_px[r] != w)
+			return 0;
+	return 1;
+#else
+	(void)sl;
+	(void)t;
+	return 0;
+#endif
+}
 
 typedef struct fa_cb {
 	int abort_in;    /* abort at this packet (counting down); <0 never */
@@ -165,8 +196,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 				H = 1;
 			nullwin = fz_u8(&in) < 100;
 			win = fa_rect(&in, W, H);
-			flipaa_frame_destroy(sl->f);
-			sl->f = NULL;
+			fa_slot_clear(sl);
 			s = flipaa_frame_create(nullcfg ? NULL : &cfg, W, H, nullwin ? NULL : &win, nullout ? NULL : &nf);
 			if (nullout) {
 				FZ_CHECK_STATUS(s, FLIPAA_ERROR_NULL);
@@ -207,13 +237,17 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 			sl->win = nullwin ? (flipaa_rect){ 0, 0, W, H } : win;
 			sl->done = 0;
 			sl->measured = 0;
+			if (cfg.threshold_mode == FLIPAA_THRESHOLD_FRAME) {
+				sl->row_px = (int *)calloc((size_t)(sl->win.y1 - sl->win.y0), sizeof(int));
+				FZ_CHECK(sl->row_px != NULL);
+			}
 			break;
 		}
 		case 1: /* destroy (NULL is fine) */
-			flipaa_frame_destroy(f);
-			if (f) {
-				sl->f = NULL;
-			}
+			if (f)
+				fa_slot_clear(sl);
+			else
+				flipaa_frame_destroy(NULL);
 			break;
 		case 2: { /* presample */
 			flipaa_rect t = fa_rect(&in, sl->W, sl->H);
@@ -280,8 +314,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 					mask |= BIT(FLIPAA_ERROR_STRIDE);
 				if (sl->cfg.threshold_mode == FLIPAA_THRESHOLD_FRAME && !sl->done)
 					mask |= BIT(FLIPAA_ERROR_STATE);
+				if (inside && fa_over_done_rows(sl, &t))
+					mask |= BIT(FLIPAA_ERROR_RECT);
 			}
 			fa_expect(s, mask, 1, "flipaa_render_tile");
+			if (s == FLIPAA_OK && sl->row_px)
+				for (q = t.y0; q < t.y1; q++)
+					sl->row_px[q - sl->win.y0] += t.x1 - t.x0;
 			if (s == FLIPAA_ERROR_ABORTED)
 				FZ_CHECK((arg & 0xf0) == 0xf0);
 			if (s == FLIPAA_OK && sl->cfg.threshold_mode != FLIPAA_THRESHOLD_FRAME)
@@ -482,6 +521,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		}
 	}
 	for (q = 0; q < FA_NSLOTS; q++)
-		flipaa_frame_destroy(slot[q].f);
+		fa_slot_clear(&slot[q]);
 	return 0;
 }
