@@ -67,29 +67,52 @@ static int gather_row(const flipaa_frame *fr, const fa_store *st, int x0, int j,
 	return k;
 }
 
-/* The halo of column p of the row gather_row took (FA_HALO_*, fa_pixel),
- * found from the row's store indices idx (k slots of n): FLIPTRI's slot 0
- * is the H sample, whose neighbours on its line are one position step
- * away, slot 1 the V sample.  at[h] is set where ok[h], where the image has
- * that sample. */
-static void halo_indices(const fa_store *st, const size_t *idx, int n, int p, int i, int j, size_t at[4], int ok[4])
+/* What the halos of row j's pixels share, set once per row: the sides
+ * that have samples (left and right depend on the column only at the
+ * image's ends), a neighbour's distance in the store, and the pattern
+ * layouts of the row's two column parities. */
+typedef struct halo_row {
+	int left_from, right_below; /* a left neighbour where i > left_from, a right one where i < right_below */
+	int up, down;
+	size_t hstep, vstep;
+	const fa_qlayout *lay[2];   /* by i & 1 */
+} halo_row;
+
+static void halo_row_init(const flipaa_frame *fr, const fa_store *st, int j, halo_row *hr)
 {
 	const fa_class_range *hc = &st->cls[FA_CLASS_H], *vc = &st->cls[FA_CLASS_V];
+	hr->left_from = hc->pos0;
+	hr->right_below = hc->pos0 + hc->npos - 1;
+	hr->up = j > vc->pos0;
+	hr->down = j + 1 < vc->pos0 + vc->npos;
+	hr->hstep = hc->pos_step;
+	hr->vstep = vc->pos_step;
+	hr->lay[0] = &fr->quad[(j & 1) << 1];
+	hr->lay[1] = &fr->quad[1 | ((j & 1) << 1)];
+}
+
+/* The halo of column p (image column i) of the row gather_row took
+ * (FA_HALO_*, fa_pixel), found from the row's store indices idx (k slots
+ * of n): FLIPTRI's slot 0 is the H sample, whose neighbours on its line are
+ * one position step away, slot 1 the V sample.  at[h] is set where ok[h],
+ * where the image has that sample. */
+static void halo_indices(const halo_row *hr, const size_t *idx, int n, int p, int i, size_t at[4], int ok[4])
+{
 	const size_t hi = idx[p], vi = idx[(size_t)n + p];
-	ok[FA_HALO_LEFT] = i > hc->pos0;
-	ok[FA_HALO_RIGHT] = i + 1 < hc->pos0 + hc->npos;
-	ok[FA_HALO_UP] = j > vc->pos0;
-	ok[FA_HALO_DOWN] = j + 1 < vc->pos0 + vc->npos;
-	at[FA_HALO_LEFT] = hi - hc->pos_step;
-	at[FA_HALO_RIGHT] = hi + hc->pos_step;
-	at[FA_HALO_UP] = vi - vc->pos_step;
-	at[FA_HALO_DOWN] = vi + vc->pos_step;
+	ok[FA_HALO_LEFT] = i > hr->left_from;
+	ok[FA_HALO_RIGHT] = i < hr->right_below;
+	ok[FA_HALO_UP] = hr->up;
+	ok[FA_HALO_DOWN] = hr->down;
+	at[FA_HALO_LEFT] = hi - hr->hstep;
+	at[FA_HALO_RIGHT] = hi + hr->hstep;
+	at[FA_HALO_UP] = vi - hr->vstep;
+	at[FA_HALO_DOWN] = vi + hr->vstep;
 }
 
 /* A pixel to refine, column p of the row gather_row took: its primary
  * samples with their encoding (the strategies' view, kept in *full). */
-static void gather_refined(const flipaa_frame *fr, const fa_store *st, int x, int j, int p, int tw, int k,
-                           const fa_scratch *sc, fa_pixel *px, fa_sample full[4])
+static void gather_refined(const flipaa_frame *fr, const fa_store *st, const halo_row *hr, int x, int j, int p,
+                           int tw, int k, const fa_scratch *sc, fa_pixel *px, fa_sample full[4])
 {
 	int s, ch;
 	px->i = x;
@@ -106,7 +129,7 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, int x, in
 	if (fa_halo_on(&fr->cfg)) {
 		size_t at[4];
 		int ok[4];
-		halo_indices(st, sc->prim_idx, tw, p, x, j, at, ok);
+		halo_indices(hr, sc->prim_idx, tw, p, x, at, ok);
 		for (s = 0; s < 4; s++)
 			if (ok[s]) {
 				fa_expand_sample(fr, &px->halo[s], &st->s[at[s]]);
@@ -130,12 +153,13 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, int x, in
  * nearest to it by more than the escalation threshold?  Every pixel of the
  * image asks, so two samples of the same colour, most pairs of a flat
  * region, are passed over without encoding them: their gradient is 0. */
-static int halo_refines(const flipaa_frame *fr, const fa_store *st, const size_t *idx, int n, int p, int i, int j)
+static int halo_refines(const flipaa_frame *fr, const fa_store *st, const halo_row *hr, const size_t *idx, int n,
+                        int p, int i)
 {
-	const fa_qlayout *lay = &fr->quad[(i & 1) | ((j & 1) << 1)];
+	const fa_qlayout *lay = hr->lay[i & 1];
 	size_t at[4];
 	int ok[4], h;
-	halo_indices(st, idx, n, p, i, j, at, ok);
+	halo_indices(hr, idx, n, p, i, at, ok);
 	for (h = 0; h < 4; h++) {
 		const fa_stored *a, *b;
 		uint16_t ea[4], eb[4];
@@ -168,7 +192,9 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 	                      (size_t)(j - dr->y0) * (size_t)(dr->x1 - dr->x0) + (size_t)(tile->x0 - dr->x0);
 	uint8_t *counts = sc->counts + (size_t)(j - tile->y0) * tw;
 	fa_resolve_job job;
+	halo_row hr;
 	k = gather_row(fr, st, tile->x0, j, tw, sc);
+	halo_row_init(fr, st, j, &hr);
 	memset(sc->refined_sum, 0, (size_t)FA_CH * tw * sizeof *sc->refined_sum);
 	for (p = 0; p < tw; p++) {
 		sc->prim_weight[p] = 1.0f;
@@ -194,10 +220,10 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 			 * sees what its own three do not); not where detection
 			 * compares texture-aware colours, which this would undo */
 			if (!fa_halo_on(&fr->cfg) || (fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT) ||
-			    !halo_refines(fr, st, sc->prim_idx, tw, p, tile->x0 + p, j))
+			    !halo_refines(fr, st, &hr, sc->prim_idx, tw, p, tile->x0 + p))
 				continue;
 		}
-		gather_refined(fr, st, tile->x0 + p, j, p, tw, k, sc, &px, full);
+		gather_refined(fr, st, &hr, tile->x0 + p, j, p, tw, k, sc, &px, full);
 		px.by_halo = !(drow[p] & FA_DECIDE_REFINE);
 		finite_prims = (int)sc->count[p];
 		memset(&ref, 0, sizeof ref);
