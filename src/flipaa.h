@@ -377,7 +377,10 @@ typedef struct flipaa_config {
 	int use_transmit;              /* nonzero: transmit takes part (POV-Ray +UA) */
 	double gamma;                  /* encoding exponent for detection, like
 	                                  POV-Ray's Antialias_Gamma; 0.1..10 */
-	double jitter;                 /* refinement jitter, share of a stratum, 0..1 */
+	double jitter;                 /* refinement jitter 0..1 (POV-Ray: Jitter_Amount,
+	                                  0 with -J); 1 moves an RGSS or N-rooks point
+	                                  up to a quarter of its stratum either way,
+	                                  a tree point a quarter of its spacing */
 	unsigned flags;                /* FLIPAA_FLAG_* */
 	flipaa_isa isa;
 	flipaa_allocator allocator;

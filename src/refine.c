@@ -29,6 +29,16 @@
 
 #include <string.h>
 
+/* How far a jitter of 1 moves a refinement point: up to FA_JITTER_SPAN / 2
+ * of its stratum either way.  The RGSS and N-rooks points are stratified
+ * already, and jittering them across the whole stratum cost PSNR for no
+ * rays: in POV-Ray at 320x240 (+A0.3, 20 scenes) half the stratum gave
+ * fast a median of +0.22 dB over the whole (+0.15 for high) and a quarter
+ * +0.21, and no jitter at all is still better on most scenes (HACKING,
+ * "Jitter").  Half keeps some of what jitter is for: it breaks up the
+ * regular pattern's aliasing. */
+#define FA_JITTER_SPAN 0.5
+
 /* Put refinement point s (u[s], v[s]) of pixel (i, j) at this level into
  * lane l of p, jittered by the sample's own hash (so the position does not
  * depend on which other samples share the packet). */
@@ -37,8 +47,9 @@ static void set_refine_lane(const flipaa_frame *fr, fa_packet *p, int l, int i, 
 {
 	double du = 0.0, dv = 0.0;
 	if (fr->cfg.jitter > 0.0) {
-		du = fr->cfg.jitter * stratum * (fa_jitter_hash(i, j, level, s, 0) - 0.5);
-		dv = fr->cfg.jitter * stratum * (fa_jitter_hash(i, j, level, s, 1) - 0.5);
+		const double span = fr->cfg.jitter * FA_JITTER_SPAN * stratum;
+		du = span * (fa_jitter_hash(i, j, level, s, 0) - 0.5);
+		dv = span * (fa_jitter_hash(i, j, level, s, 1) - 0.5);
 	}
 	p->valid[l] = -1;
 	p->x[l] = i - 0.5 + u[s] + du;
