@@ -34,9 +34,9 @@
  * already, and jittering them across the whole stratum cost PSNR for no
  * rays: in POV-Ray at 320x240 (+A0.3, 20 scenes) half the stratum gave
  * fast a median of +0.22 dB over the whole (+0.15 for high) and a quarter
- * +0.21, and no jitter at all is still better on most scenes (HACKING,
- * "Jitter").  Half keeps some of what jitter is for: it breaks up the
- * regular pattern's aliasing. */
+ * +0.21; against half, no jitter at all gains a median of only +0.03 dB
+ * (fast) and -0.01 (high) (HACKING, "Jitter").  Half keeps some of what
+ * jitter is for: it breaks up the regular pattern's aliasing. */
 #define FA_JITTER_SPAN 0.5
 
 /* Put refinement point s (u[s], v[s]) of pixel (i, j) at this level into
