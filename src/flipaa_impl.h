@@ -451,7 +451,20 @@ typedef struct fa_scratch_size {
 	size_t resolve;       /* pixels of one resolved row (with their colours) */
 	size_t tile;          /* pixels of the staged output */
 	size_t samples;       /* one-pass store samples */
+	size_t memo;          /* entries of the encoding memo (a power of 2) */
 } fa_scratch_size;
+
+/* The encoding memo of a tile call: a store sample's encoding, by its store
+ * index (direct mapped, key SIZE_MAX empty).  The halo test and a refined
+ * pixel's gathering meet one primary sample up to eight times (as a
+ * primary and as a neighbour's halo, from both pixels of a pair), and a
+ * look-up costs about a tenth of fa_encode's table walk over three
+ * channels.  A miss only encodes again, so the result is the same whatever
+ * the memo holds. */
+typedef struct fa_memo_entry {
+	size_t key;
+	uint16_t e[4];
+} fa_memo_entry;
 
 typedef struct fa_scratch {
 	unsigned char *mem;   /* the one allocation; fa_scratch_free frees it */
@@ -467,6 +480,8 @@ typedef struct fa_scratch {
 	float *out;           /* [tile][FA_CH] staged output: written out only when the
 	                         whole tile succeeded, so an aborted call writes nothing */
 	uint8_t *counts;      /* [tile] staged sample counts */
+	fa_memo_entry *memo;  /* [memo] encodings met (fa_memo_entry) */
+	size_t memo_mask;     /* memo - 1 */
 } fa_scratch;
 
 flipaa_status fa_scratch_alloc(const flipaa_config *cfg, const fa_scratch_size *size, fa_scratch *sc);

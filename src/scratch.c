@@ -11,11 +11,13 @@
  */
 #include "flipaa_impl.h"
 
+#include <string.h>
+
 enum {
 	PART_ROW_E, PART_ROW_BAD, PART_ROW_GMAX, PART_ROW_GSUM, PART_DECISION,
 	PART_PRIM_COLOUR, PART_REFINED_SUM, PART_COUNT, PART_PRIM_WEIGHT, PART_SAMPLES,
 	PART_OUT, PART_COUNTS, PART_ROW_SIG, PART_AUX, PART_ROW_SBAD, PART_ROW_IDX, PART_ROW_IDX_PREV,
-	PART_RESOLVE_IDX, PARTS
+	PART_RESOLVE_IDX, PART_MEMO, PARTS
 };
 
 flipaa_status fa_scratch_alloc(const flipaa_config *cfg, const fa_scratch_size *size, fa_scratch *sc)
@@ -27,12 +29,13 @@ flipaa_status fa_scratch_alloc(const flipaa_config *cfg, const fa_scratch_size *
 		16 * size->row, size->row, size->row, size->row, size->decide,
 		4 * FA_CH * size->resolve, FA_CH * size->resolve, size->resolve, size->resolve, size->samples,
 		FA_CH * size->tile, size->tile, sig * size->row, sig * size->samples, 4 * size->row, 4 * size->row,
-		4 * size->row, 4 * size->resolve
+		4 * size->row, 4 * size->resolve, size->memo
 	};
 	const size_t elem[PARTS] = {
 		sizeof(uint16_t), 1, sizeof(uint32_t), sizeof(uint32_t), 1,
 		sizeof(float), sizeof(float), sizeof(float), sizeof(float), sizeof(fa_stored),
-		sizeof(float), 1, 1, sizeof(fa_aux), 1, sizeof(size_t), sizeof(size_t), sizeof(size_t)
+		sizeof(float), 1, 1, sizeof(fa_aux), 1, sizeof(size_t), sizeof(size_t), sizeof(size_t),
+		sizeof(fa_memo_entry)
 	};
 	size_t offset[PARTS], total = 0;
 	int q;
@@ -70,6 +73,10 @@ flipaa_status fa_scratch_alloc(const flipaa_config *cfg, const fa_scratch_size *
 	sc->rb.prev_n = 0;
 	sc->rb.prev_k = 0;
 	sc->prim_idx = FA_PART(size_t *, PART_RESOLVE_IDX);
+	sc->memo = FA_PART(fa_memo_entry *, PART_MEMO);
+	sc->memo_mask = size->memo ? size->memo - 1 : 0;
+	if (sc->memo)
+		memset(sc->memo, 0xff, size->memo * sizeof *sc->memo);   /* every key SIZE_MAX */
 #undef FA_PART
 	return FLIPAA_OK;
 }

@@ -109,6 +109,29 @@ static void halo_indices(const halo_row *hr, const size_t *idx, int n, int p, in
 	at[FA_HALO_DOWN] = vi + hr->vstep;
 }
 
+/* The encoding of finite store sample idx, through the call's memo. */
+static const uint16_t *memo_encode(const flipaa_frame *fr, const fa_store *st, const fa_scratch *sc, size_t idx)
+{
+	fa_memo_entry *m = &sc->memo[idx & sc->memo_mask];
+	if (m->key != idx) {
+		fa_encode_stored(fr, &st->s[idx], m->e);
+		m->key = idx;
+	}
+	return m->e;
+}
+
+/* fa_expand_sample of store sample idx, its encoding through the memo. */
+static void memo_expand(const flipaa_frame *fr, const fa_store *st, const fa_scratch *sc, size_t idx, fa_sample *s)
+{
+	const fa_stored *smp = &st->s[idx];
+	memcpy(s->c, smp->c, sizeof s->c);
+	s->bad = (uint8_t)fa_stored_bad(smp);
+	if (s->bad)
+		memset(s->e, 0, sizeof s->e);
+	else
+		memcpy(s->e, memo_encode(fr, st, sc, idx), sizeof s->e);
+}
+
 /* A pixel to refine, column p of the row gather_row took: its primary
  * samples with their encoding (the strategies' view, kept in *full). */
 static void gather_refined(const flipaa_frame *fr, const fa_store *st, const halo_row *hr, int x, int j, int p,
@@ -119,7 +142,7 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, const hal
 	px->j = j;
 	px->k = k;
 	for (s = 0; s < k; s++)
-		fa_expand_sample(fr, &full[s], &st->s[sc->prim_idx[(size_t)s * tw + p]]);
+		memo_expand(fr, st, sc, sc->prim_idx[(size_t)s * tw + p], &full[s]);
 	px->have_range = 0;
 	memset(px->lo, 0, sizeof px->lo);
 	memset(px->hi, 0, sizeof px->hi);
@@ -132,7 +155,7 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, const hal
 		halo_indices(hr, sc->prim_idx, tw, p, x, at, ok);
 		for (s = 0; s < 4; s++)
 			if (ok[s]) {
-				fa_expand_sample(fr, &px->halo[s], &st->s[at[s]]);
+				memo_expand(fr, st, sc, at[s], &px->halo[s]);
 				px->halo_ok[s] = 1;
 			}
 	}
@@ -153,25 +176,27 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, const hal
  * nearest to it by more than the escalation threshold?  Every pixel of the
  * image asks, so two samples of the same colour, most pairs of a flat
  * region, are passed over without encoding them: their gradient is 0. */
-static int halo_refines(const flipaa_frame *fr, const fa_store *st, const halo_row *hr, const size_t *idx, int n,
-                        int p, int i)
+static int halo_refines(const flipaa_frame *fr, const fa_store *st, const halo_row *hr, const fa_scratch *sc,
+                        int n, int p, int i)
 {
 	const fa_qlayout *lay = hr->lay[i & 1];
+	const size_t *idx = sc->prim_idx;
 	size_t at[4];
 	int ok[4], h;
 	halo_indices(hr, idx, n, p, i, at, ok);
 	for (h = 0; h < 4; h++) {
+		const size_t ia = idx[(size_t)lay->halo_prim[h] * n + p];
 		const fa_stored *a, *b;
-		uint16_t ea[4], eb[4];
+		uint16_t ea[4];
 		if (!ok[h])
 			continue; /* outside the image */
-		a = &st->s[idx[(size_t)lay->halo_prim[h] * n + p]];
+		a = &st->s[ia];
 		b = &st->s[at[h]];
 		if (memcmp(a, b, sizeof *a) == 0 || fa_stored_bad(a) || fa_stored_bad(b))
 			continue;
-		fa_encode_stored(fr, a, ea);
-		fa_encode_stored(fr, b, eb);
-		if ((uint64_t)fa_gradient(ea, eb) > fr->escalate_above)
+		/* a copy: b's look-up may take a's entry */
+		memcpy(ea, memo_encode(fr, st, sc, ia), sizeof ea);
+		if ((uint64_t)fa_gradient(ea, memo_encode(fr, st, sc, at[h])) > fr->escalate_above)
 			return 1;
 	}
 	return 0;
@@ -220,7 +245,7 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 			 * sees what its own three do not); not where detection
 			 * compares texture-aware colours, which this would undo */
 			if (!fa_halo_on(&fr->cfg) || (fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT) ||
-			    !halo_refines(fr, st, &hr, sc->prim_idx, tw, p, tile->x0 + p))
+			    !halo_refines(fr, st, &hr, sc, tw, p, tile->x0 + p))
 				continue;
 		}
 		gather_refined(fr, st, &hr, tile->x0 + p, j, p, tw, k, sc, &px, full);
@@ -319,6 +344,9 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 	size.resolve = (size_t)tw;
 	size.tile = (size_t)tw * (size_t)th;
 	size.samples = pl.one_pass ? own_store.count : 0;
+	/* the memo holds the three rows of samples a row's halos read */
+	for (size.memo = 64; size.memo < 8 * (size_t)tw; size.memo <<= 1)
+		;
 	status = fa_scratch_alloc(cfg, &size, &sc);
 	if (status != FLIPAA_OK)
 		return status;
