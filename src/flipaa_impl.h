@@ -536,6 +536,10 @@ typedef struct fa_edge_set {
 /* If the samples fit one straight edge, the pixel's colour from the edge's
  * coverage into out and 1; else 0 (keep the box filter). */
 int fa_edge_resolve(const fa_edge_set *es, float out[FA_CH]);
+/* The most different pair of encodings e[0..n-1] (fa_gradient), the first
+ * in (a, b) order at a tie, a < b: the pair that the search of every pair
+ * finds.  Returns their gradient; 0 (a and b untouched) if all are equal. */
+uint32_t fa_farthest_pair(const fa_sample *s, int n, int *a, int *b);
 
 /* ---- signals.c: first-hit signals (FLIPAA_FLAGS_SIGNALS) ---------------- */
 #define FA_SIG_OBJECT 0x1u   /* two of the pixel's primary samples hit different objects */

@@ -72,12 +72,94 @@ static double halfplane_area(double nu, double nv, double c)
 	return area > 0 ? 0.5 * area : -0.5 * area;
 }
 
+/* The L1 distance of two points is the largest of s . (x - y) over the 16
+ * sign vectors s, and the signs of s and -s give the same pair, so the
+ * largest distance of a set is the widest spread of one of the 8
+ * projections with a + on channel 0: 8 n sums and compares instead of
+ * n (n - 1) / 2 distances (a pixel that escalated has up to FA_EDGE_MAX
+ * samples; the search of every pair cost about 4000 instructions a pixel
+ * on Checkered_plane).  A pair at that distance has one end at the top and
+ * the other at the bottom of some projection of the widest spread, so the
+ * first such pair in (a, b) order is, over those projections, the least of
+ * (min(top, bottom), max(top, bottom)) with top and bottom the first index
+ * at each end. */
+uint32_t fa_farthest_pair(const fa_sample *s, int n, int *a, int *b)
+{
+	int32_t hi[8], lo[8];
+	int ihi[8], ilo[8], p, k, best_a = -1, best_b = -1;
+	uint32_t best = 0;
+	if (n <= 0)
+		return 0;
+#if defined(__SSE2__)
+	{
+		/* the 8 in two registers: (x + z, x - z, x + w, x - w) and the same
+		 * with y; a lane's new top or bottom takes the sample's index */
+		__m128i hi0 = _mm_setzero_si128(), hi1 = hi0, lo0 = hi0, lo1 = hi0, ih0 = hi0, ih1 = hi0, il0 = hi0, il1 = hi0;
+		for (p = 0; p < n; p++) {
+			const uint16_t *e = s[p].e;
+			const int32_t x = (int32_t)e[0] + e[1], y = (int32_t)e[0] - e[1];
+			const int32_t z = (int32_t)e[2] + e[3], w = (int32_t)e[2] - e[3];
+			const __m128i zw = _mm_set_epi32(-w, w, -z, z), at = _mm_set1_epi32(p);
+			const __m128i pr0 = _mm_add_epi32(_mm_set1_epi32(x), zw), pr1 = _mm_add_epi32(_mm_set1_epi32(y), zw);
+			__m128i m;
+			if (p == 0) {
+				hi0 = lo0 = pr0;
+				hi1 = lo1 = pr1;
+				continue;
+			}
+#define FA_TAKE(m, v, old) _mm_or_si128(_mm_and_si128(m, v), _mm_andnot_si128(m, old))
+			m = _mm_cmpgt_epi32(pr0, hi0); hi0 = FA_TAKE(m, pr0, hi0); ih0 = FA_TAKE(m, at, ih0);
+			m = _mm_cmpgt_epi32(pr1, hi1); hi1 = FA_TAKE(m, pr1, hi1); ih1 = FA_TAKE(m, at, ih1);
+			m = _mm_cmplt_epi32(pr0, lo0); lo0 = FA_TAKE(m, pr0, lo0); il0 = FA_TAKE(m, at, il0);
+			m = _mm_cmplt_epi32(pr1, lo1); lo1 = FA_TAKE(m, pr1, lo1); il1 = FA_TAKE(m, at, il1);
+#undef FA_TAKE
+		}
+		_mm_storeu_si128((__m128i *)(void *)hi, hi0); _mm_storeu_si128((__m128i *)(void *)(hi + 4), hi1);
+		_mm_storeu_si128((__m128i *)(void *)lo, lo0); _mm_storeu_si128((__m128i *)(void *)(lo + 4), lo1);
+		_mm_storeu_si128((__m128i *)(void *)ihi, ih0); _mm_storeu_si128((__m128i *)(void *)(ihi + 4), ih1);
+		_mm_storeu_si128((__m128i *)(void *)ilo, il0); _mm_storeu_si128((__m128i *)(void *)(ilo + 4), il1);
+	}
+#else
+	for (p = 0; p < n; p++) {
+		const uint16_t *e = s[p].e;
+		const int32_t x = (int32_t)e[0] + e[1], y = (int32_t)e[0] - e[1];
+		const int32_t z = (int32_t)e[2] + e[3], w = (int32_t)e[2] - e[3];
+		const int32_t pr[8] = { x + z, x - z, x + w, x - w, y + z, y - z, y + w, y - w };
+		for (k = 0; k < 8; k++) {
+			if (p == 0 || pr[k] > hi[k]) {
+				hi[k] = pr[k];
+				ihi[k] = p;
+			}
+			if (p == 0 || pr[k] < lo[k]) {
+				lo[k] = pr[k];
+				ilo[k] = p;
+			}
+		}
+	}
+#endif
+	for (k = 0; k < 8; k++) {
+		const uint32_t g = (uint32_t)(hi[k] - lo[k]);
+		const int pa = fa_imin(ihi[k], ilo[k]), pb = fa_imax(ihi[k], ilo[k]);
+		if (g == 0 || g < best)
+			continue;
+		if (g > best || pa < best_a || (pa == best_a && pb < best_b)) {
+			best = g;
+			best_a = pa;
+			best_b = pb;
+		}
+	}
+	if (best > 0) {
+		*a = best_a;
+		*b = best_b;
+	}
+	return best;
+}
+
 int fa_edge_resolve(const fa_edge_set *es, float out[FA_CH])
 {
 	const int n = es->n;
 	int64_t v[4], d = 0;
-	uint32_t best = 0, to0[FA_EDGE_MAX], after[FA_EDGE_MAX];
-	int a = -1, b = -1, p, q, ch, na = 0;
+	int a = -1, b = -1, p, ch, na = 0;
 	double side[FA_EDGE_MAX], suu = 0, suv = 0, svv = 0, su = 0, sv = 0, sy = 0, suy = 0, svy = 0;
 	double m[3][3], r[3], det, nu, nv, lo_a = 0, hi_b = 0, cov;
 	double ca[FA_CH] = { 0, 0, 0, 0 }, cb[FA_CH] = { 0, 0, 0, 0 };
@@ -90,30 +172,8 @@ int fa_edge_resolve(const fa_edge_set *es, float out[FA_CH])
 		 * however much, and its mean is no colour of the side */
 		if (es->s[p].bad || !in_unit(es->s[p].c))
 			return 0;
-		to0[p] = fa_gradient(es->s[p].e, es->s[0].e);
 	}
-	for (p = n - 1; p >= 0; p--)
-		after[p] = p + 1 < n ? fa_umax(after[p + 1], to0[p + 1]) : 0;
-	/* the most different pair, the first in (p, q) order at a tie.  The
-	 * gradient is a distance (L1), so gradient(p, q) <= to0[p] + to0[q]:
-	 * a pair whose bound is not above the best so far cannot replace it
-	 * and is not computed, which leaves the pair found the same */
-	for (p = 0; p < n; p++) {
-		if (to0[p] + after[p] <= best)
-			continue;
-		for (q = p + 1; q < n; q++) {
-			uint32_t g;
-			if (to0[p] + to0[q] <= best)
-				continue;
-			g = fa_gradient(es->s[p].e, es->s[q].e);
-			if (g > best) {
-				best = g;
-				a = p;
-				b = q;
-			}
-		}
-	}
-	if (a < 0)
+	if (fa_farthest_pair(es->s, n, &a, &b) == 0)
 		return 0;
 	/* 1. two levels */
 	for (ch = 0; ch < 4; ch++) {

@@ -162,12 +162,48 @@ static void pair_gradient(void)
 	CHECK(wrong == 0);
 }
 
+/* fa_farthest_pair against the search of every pair in (p, q) order that
+ * it replaced: the same gradient and the same first pair at a tie, on sets
+ * of 0 .. FA_EDGE_MAX samples whose channels take few values (ties in every
+ * projection), many values, or the extremes 0 and 65535 */
+static void farthest_pair(void)
+{
+	fa_sample s[FA_EDGE_MAX];
+	int trial, wrong = 0;
+	for (trial = 0; trial < 200000; trial++) {
+		const int n = (int)(next_u32() % (FA_EDGE_MAX + 1)), mode = trial % 3;
+		int p, q, ch, a = -1, b = -1, fa = -7, fb = -7;
+		uint32_t best = 0, g;
+		memset(s, 0, sizeof s);
+		for (p = 0; p < n; p++)
+			for (ch = 0; ch < 4; ch++)
+				s[p].e[ch] = mode == 0 ? (uint16_t)(next_u32() % 3) : mode == 1 ? paint_u16()
+				             : (uint16_t)(next_u32() % 2 ? 65535 : 0);
+		if (trial % 5 == 0)   /* transmit unused: channel 3 is 0 */
+			for (p = 0; p < n; p++)
+				s[p].e[3] = 0;
+		for (p = 0; p < n; p++)
+			for (q = p + 1; q < n; q++)
+				if ((g = fa_gradient_scalar(s[p].e, s[q].e)) > best) {
+					best = g;
+					a = p;
+					b = q;
+				}
+		g = fa_farthest_pair(s, n, &fa, &fb);
+		if ((g != best || (best > 0 && (fa != a || fb != b)) || (best == 0 && (fa != -7 || fb != -7))) &&
+		    wrong++ < 5)
+			fprintf(stderr, "n %d: farthest pair %d %d (%u), every pair %d %d (%u)\n", n, fa, fb, g, a, b, best);
+	}
+	CHECK(wrong == 0);
+}
+
 int main(void)
 {
 	const fa_kernels *ref = fa_select_kernels(FLIPAA_ISA_SCALAR);
 	int isa, tested = 0;
 	CHECK(ref && ref->isa == FLIPAA_ISA_SCALAR);
 	pair_gradient();
+	farthest_pair();
 	for (isa = FLIPAA_ISA_SSE2; isa <= FLIPAA_ISA_SSE41; isa++) {
 		const fa_kernels *k = fa_select_kernels((flipaa_isa)isa);
 		if (!k) {
