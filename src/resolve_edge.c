@@ -83,6 +83,18 @@ static double halfplane_area(double nu, double nv, double c)
  * first such pair in (a, b) order is, over those projections, the least of
  * (min(top, bottom), max(top, bottom)) with top and bottom the first index
  * at each end. */
+#if defined(__SSE2__)
+/* A projection's new top or bottom in a lane takes the sample's index. */
+static inline void track(__m128i pr, __m128i at, __m128i *hi, __m128i *ih, __m128i *lo, __m128i *il)
+{
+	__m128i up = _mm_cmpgt_epi32(pr, *hi), down = _mm_cmplt_epi32(pr, *lo);
+	*hi = _mm_or_si128(_mm_and_si128(up, pr), _mm_andnot_si128(up, *hi));
+	*ih = _mm_or_si128(_mm_and_si128(up, at), _mm_andnot_si128(up, *ih));
+	*lo = _mm_or_si128(_mm_and_si128(down, pr), _mm_andnot_si128(down, *lo));
+	*il = _mm_or_si128(_mm_and_si128(down, at), _mm_andnot_si128(down, *il));
+}
+#endif
+
 uint32_t fa_farthest_pair(const fa_sample *s, int n, int *a, int *b)
 {
 	int32_t hi[8], lo[8];
@@ -93,26 +105,40 @@ uint32_t fa_farthest_pair(const fa_sample *s, int n, int *a, int *b)
 #if defined(__SSE2__)
 	{
 		/* the 8 in two registers: (x + z, x - z, x + w, x - w) and the same
-		 * with y; a lane's new top or bottom takes the sample's index */
+		 * with y; without transmit (every e[3] 0, so w = z) the 4 distinct
+		 * ones in one, (x + z, x - z, y + z, y - z) */
 		__m128i hi0 = _mm_setzero_si128(), hi1 = hi0, lo0 = hi0, lo1 = hi0, ih0 = hi0, ih1 = hi0, il0 = hi0, il1 = hi0;
+		unsigned t = 0;
+		for (p = 0; p < n; p++)
+			t |= s[p].e[3];
 		for (p = 0; p < n; p++) {
 			const uint16_t *e = s[p].e;
 			const int32_t x = (int32_t)e[0] + e[1], y = (int32_t)e[0] - e[1];
 			const int32_t z = (int32_t)e[2] + e[3], w = (int32_t)e[2] - e[3];
-			const __m128i zw = _mm_set_epi32(-w, w, -z, z), at = _mm_set1_epi32(p);
-			const __m128i pr0 = _mm_add_epi32(_mm_set1_epi32(x), zw), pr1 = _mm_add_epi32(_mm_set1_epi32(y), zw);
-			__m128i m;
+			const __m128i at = _mm_set1_epi32(p);
+			__m128i pr0, pr1 = hi1;
+			if (t) {
+				const __m128i zw = _mm_set_epi32(-w, w, -z, z);
+				pr0 = _mm_add_epi32(_mm_set1_epi32(x), zw);
+				pr1 = _mm_add_epi32(_mm_set1_epi32(y), zw);
+			} else {
+				pr0 = _mm_add_epi32(_mm_set_epi32(y, y, x, x), _mm_set_epi32(-z, z, -z, z));
+			}
 			if (p == 0) {
 				hi0 = lo0 = pr0;
 				hi1 = lo1 = pr1;
 				continue;
 			}
-#define FA_TAKE(m, v, old) _mm_or_si128(_mm_and_si128(m, v), _mm_andnot_si128(m, old))
-			m = _mm_cmpgt_epi32(pr0, hi0); hi0 = FA_TAKE(m, pr0, hi0); ih0 = FA_TAKE(m, at, ih0);
-			m = _mm_cmpgt_epi32(pr1, hi1); hi1 = FA_TAKE(m, pr1, hi1); ih1 = FA_TAKE(m, at, ih1);
-			m = _mm_cmplt_epi32(pr0, lo0); lo0 = FA_TAKE(m, pr0, lo0); il0 = FA_TAKE(m, at, il0);
-			m = _mm_cmplt_epi32(pr1, lo1); lo1 = FA_TAKE(m, pr1, lo1); il1 = FA_TAKE(m, at, il1);
-#undef FA_TAKE
+			track(pr0, at, &hi0, &ih0, &lo0, &il0);
+			if (t)
+				track(pr1, at, &hi1, &ih1, &lo1, &il1);
+		}
+		if (!t) {
+			/* lanes 0-3 are k = 0, 1, 4, 5; k = 2, 3, 6, 7 repeat them */
+			hi1 = _mm_shuffle_epi32(hi0, 0xee); lo1 = _mm_shuffle_epi32(lo0, 0xee);
+			ih1 = _mm_shuffle_epi32(ih0, 0xee); il1 = _mm_shuffle_epi32(il0, 0xee);
+			hi0 = _mm_shuffle_epi32(hi0, 0x44); lo0 = _mm_shuffle_epi32(lo0, 0x44);
+			ih0 = _mm_shuffle_epi32(ih0, 0x44); il0 = _mm_shuffle_epi32(il0, 0x44);
 		}
 		_mm_storeu_si128((__m128i *)(void *)hi, hi0); _mm_storeu_si128((__m128i *)(void *)(hi + 4), hi1);
 		_mm_storeu_si128((__m128i *)(void *)lo, lo0); _mm_storeu_si128((__m128i *)(void *)(lo + 4), lo1);
