@@ -30,18 +30,19 @@ static void encode_slot(const flipaa_frame *fr, const fa_store *st, const size_t
                         uint8_t *sbad)
 {
 	size_t last = SIZE_MAX;
+	const float *ta = fa_store_tarray(st);
 	uint16_t v[4] = { 0, 0, 0, 0 };
 	uint8_t b = 0;
 	int p;
 	for (p = 0; p < n; p++) {
 		if (idx[p] != last) {
-			const fa_stored *smp = &st->s[idx[p]];
+			const float t = fa_t_at(ta, idx[p]);
 			last = idx[p];
-			b = (uint8_t)fa_stored_bad(smp);
+			b = (uint8_t)fa_stored_bad(&st->s[last], t);
 			if (b)
 				memset(v, 0, sizeof v);
 			else
-				fa_encode_stored(fr, smp, v);
+				fa_encode_stored(fr, &st->s[last], t, v);
 		}
 		e[p] = v[0];
 		e[(size_t)n + p] = v[1];
@@ -115,8 +116,10 @@ static uint64_t colour_gmax(const flipaa_frame *fr, int i, int j)
 	uint16_t e[4][4];
 	int k = fa_pixel_refs(fr->cfg.primary, i, j, refs), a, b;
 	uint32_t gmax = 0;
-	for (a = 0; a < k; a++)
-		fa_encode_stored(fr, &fr->store.s[fa_store_index(&fr->store, &refs[a])], e[a]);
+	for (a = 0; a < k; a++) {
+		const size_t at = fa_store_index(&fr->store, &refs[a]);
+		fa_encode_stored(fr, &fr->store.s[at], fa_store_t(&fr->store, at), e[a]);
+	}
 	for (a = 0; a < k; a++)
 		for (b = a + 1; b < k; b++) {
 			uint32_t g = fa_gradient(e[a], e[b]);

@@ -90,14 +90,18 @@
  * Memory
  * ---------------------------------------------------------------------------
  * Frame mode keeps one record per unique primary sample of the window,
- * its colour as 4 floats (FLIPAA_SAMPLE_BYTES, 16 bytes: r, g, b and
- * transmit; filter is not kept, see flipaa_render_tile), and one byte per
- * pixel of the window (its gradient's bucket after the presample pass, its
- * decision after flipaa_frame_finish_presample, so tile calls decide
+ * its r, g and b as 3 floats (FLIPAA_SAMPLE_BYTES, 12 bytes), and one byte
+ * per pixel of the window (its gradient's bucket after the presample pass,
+ * its decision after flipaa_frame_finish_presample, so tile calls decide
  * nothing again):
- *      FLIPTRI   1.25 samples/pixel -> 21 bytes per pixel
- *      FLIPQUAD  2.00 samples/pixel -> 33 bytes per pixel
+ *      FLIPTRI   1.25 samples/pixel -> 16 bytes per pixel
+ *      FLIPQUAD  2.00 samples/pixel -> 25 bytes per pixel
  * (plus one line of samples along the window's right and bottom edge).
+ * Transmit takes FLIPAA_TRANSMIT_BYTES (4) more per sample in an array of
+ * its own, which the presample pass allocates when it meets the first
+ * sample whose transmit is not 0 (most scenes rendered without +UA have
+ * none): then 21 and 33 bytes per pixel.  Filter is not kept (see
+ * flipaa_render_tile).
  * The whole store lives through pass 1.  In pass 2 (on Linux, with the
  * library's own allocator) the store's pages that no row still to render
  * reads are given back to the system (madvise) as the rows before the first
@@ -157,7 +161,9 @@ extern "C" {
 #define FLIPAA_TREE_MAX_DEPTH 4
 
 /** Bytes of frame store per unique primary sample (see "Memory"). */
-#define FLIPAA_SAMPLE_BYTES 16
+#define FLIPAA_SAMPLE_BYTES 12
+/** Bytes more per sample once some sample's transmit is not 0 (see "Memory"). */
+#define FLIPAA_TRANSMIT_BYTES 4
 /** Bytes more per sample with a first-hit signal flag (see "Memory"). */
 #define FLIPAA_SIGNAL_BYTES 8
 
@@ -615,7 +621,7 @@ flipaa_status flipaa_frame_finish_presample_stats(flipaa_frame *frame, const cha
                                                   char *msg, size_t msg_size);
 
 /** Write the frame's presample samples (FRAME mode, after its presample
- *  pass) to path: FLIPAA_SAMPLE_BYTES per sample plus a header.  A later
+ *  pass) to path: 16 bytes per sample (r, g, b, transmit) plus a header.  A later
  *  render of the same window loads them with flipaa_samples_load instead
  *  of tracing them again.  @return FLIPAA_OK, FLIPAA_ERROR_STATE,
  *  FLIPAA_ERROR_STATS (bad tag), FLIPAA_ERROR_IO. */

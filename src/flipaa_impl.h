@@ -26,7 +26,7 @@
 /* The colour channels the library carries: r, g, b and transmit.  Filter
  * is not among them: POV-Ray's output never reads it (a pixel's alpha is
  * 1 - transmit), so it is not kept, a pixel's filter is 0, and a traced
- * filter only counts for the sample's non-finite flag (fa_store_colour). */
+ * filter only counts for the sample's non-finite flag (fa_packet_t). */
 #define FA_CH 4
 enum { FA_CH_TRANSMIT = 3 };
 
@@ -38,11 +38,13 @@ typedef struct fa_sample {
 	uint8_t bad;     /* nonzero: some channel was NaN or infinite */
 } fa_sample;
 
-/* One primary sample in a store (FLIPAA_SAMPLE_BYTES bytes): the colour
- * only, as traced.  Its encoding is a table look-up away (fa_encode) and
- * costs less to redo than to keep; the flag is the colour's own. */
+/* One primary sample in a store (FLIPAA_SAMPLE_BYTES bytes): its r, g and
+ * b only, as traced; its transmit is in the store's transmit array, which
+ * exists only once some sample's transmit was not 0 (fa_store_put).  Its
+ * encoding is a table look-up away (fa_encode) and costs less to redo than
+ * to keep; the flag is the colour's own. */
 typedef struct fa_stored {
-	float c[FA_CH];  /* linear r, g, b, transmit */
+	float c[3];      /* linear r, g, b */
 } fa_stored;
 _Static_assert(sizeof(fa_stored) == FLIPAA_SAMPLE_BYTES, "flipaa.h promises this record size");
 
@@ -79,8 +81,33 @@ typedef struct fa_store {
 	fa_class_range cls[FA_CLASSES];
 	size_t count;
 	fa_stored *s;
+	/* [count] transmits (FLIPAA_TRANSMIT_BYTES each); NULL while every
+	 * sample's is 0, which is what most scenes without +UA trace, so they
+	 * keep 12 bytes a sample.  Set once (fa_store_put), by whichever
+	 * presample tile meets the first transmit that is not 0. */
+	float *_Atomic t;
+	int t_owned;       /* the frame allocated t (fa_free it); a tile's store borrows scratch */
 	fa_aux *aux;       /* [count], NULL unless FLIPAA_FLAGS_SIGNALS */
 } fa_store;
+
+/* The transmit array, NULL while every transmit is 0.  The passes of a
+ * frame are ordered by their caller, so a plain load sees what the
+ * presample pass set. */
+static inline const float *fa_store_tarray(const fa_store *st)
+{
+	return atomic_load_explicit((float *_Atomic *)&st->t, memory_order_relaxed);
+}
+/* Transmit i of a transmit array ta (fa_store_tarray, taken once per row
+ * or call: an atomic load is not merged by the compiler). */
+static inline float fa_t_at(const float *ta, size_t i)
+{
+	return ta ? ta[i] : 0.0f;
+}
+/* The transmit of store sample i. */
+static inline float fa_store_t(const fa_store *st, size_t i)
+{
+	return fa_t_at(fa_store_tarray(st), i);
+}
 
 typedef struct fa_ref {
 	int cls, line, pos;
@@ -315,15 +342,20 @@ static inline uint16_t fa_encode(const fa_encoder *en, float c)
 	return (uint16_t)e;
 }
 
-/* nonzero if a stored colour has a NaN or infinite channel */
-static inline int fa_stored_bad(const fa_stored *s)
+/* nonzero if a stored colour with transmit t has a NaN or infinite channel */
+static inline int fa_stored_bad(const fa_stored *s, float t)
 {
 	/* x - x is +0 for a finite x and NaN for an infinite or NaN one, so
 	 * one compare tests all four channels without a branch (every
 	 * gathered sample is tested; the library never builds with
 	 * -ffinite-math-only, which would fold x - x) */
-	float z = (s->c[0] - s->c[0]) + (s->c[1] - s->c[1]) + (s->c[2] - s->c[2]) + (s->c[3] - s->c[3]);
+	float z = (s->c[0] - s->c[0]) + (s->c[1] - s->c[1]) + (s->c[2] - s->c[2]) + (t - t);
 	return z != z;
+}
+/* The same of store sample i. */
+static inline int fa_store_bad(const fa_store *st, size_t i)
+{
+	return fa_stored_bad(&st->s[i], fa_store_t(st, i));
 }
 
 /* ---- the frame --------------------------------------------------------- */
@@ -405,22 +437,23 @@ void fa_tracer_init(fa_tracer *tr, flipaa_trace_fn fn, void *user, flipaa_stats 
 int fa_trace_packet(const fa_tracer *tr, fa_packet *p, unsigned kind);
 /* Colour, encoded colour and non-finite flag of lane l of a traced packet. */
 void fa_fill_sample(const flipaa_frame *fr, fa_sample *s, const fa_packet *p, int l);
-/* Lane l of a traced packet as a stored colour.  A non-finite filter makes
- * the transmit NaN, so the sample stays non-finite as when filter was kept:
- * f - f is +0 for a finite f, and t + 0 equals t (a -0 becomes +0, which
- * every use reads alike). */
-static inline void fa_store_colour(fa_stored *s, const fa_packet *p, int l)
+/* The transmit the library keeps of lane l of a traced packet.  A
+ * non-finite filter makes it NaN, so the sample stays non-finite as when
+ * filter was kept: f - f is +0 for a finite f, and t + 0 equals t (a -0
+ * becomes +0, which every use reads alike). */
+static inline float fa_packet_t(const fa_packet *p, int l)
 {
-	s->c[0] = p->r[l];
-	s->c[1] = p->g[l];
-	s->c[2] = p->b[l];
-	s->c[FA_CH_TRANSMIT] = p->t[l] + (p->f[l] - p->f[l]);
+	return p->t[l] + (p->f[l] - p->f[l]);
 }
+/* The transmit array of a frame store, or NULL (frame.c, handoff.c). */
+float *fa_store_need_t(const flipaa_config *cfg, fa_store *st);
 
-/* The same of a stored sample. */
-void fa_expand_sample(const flipaa_frame *fr, fa_sample *s, const fa_stored *st);
-/* Encoded r, g, b, t of a finite stored sample into e[0..3]. */
-static inline void fa_encode_stored(const flipaa_frame *fr, const fa_stored *s, uint16_t e[4]);
+/* Store sample i as the refinement strategies see it. */
+void fa_expand_sample(const flipaa_frame *fr, fa_sample *s, const fa_store *st, size_t i);
+/* Encoded r, g, b, t of a finite colour (r, g, b, t) into e[0..3]. */
+static inline void fa_encode_colour(const flipaa_frame *fr, const float c[4], uint16_t e[4]);
+/* The same of a finite stored colour with transmit t. */
+static inline void fa_encode_stored(const flipaa_frame *fr, const fa_stored *s, float t, uint16_t e[4]);
 /* Trace the samples of st: in frame mode those owned by pixels of `own`,
  * in one-pass mode all of them (own == NULL). */
 flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_rect *own,
@@ -476,6 +509,7 @@ typedef struct fa_scratch {
 	float *count;         /* [resolve] total weight of the pixel's samples */
 	float *prim_weight;   /* [resolve] weight of each primary sample */
 	fa_stored *samples;   /* [samples] */
+	float *samples_t;     /* [samples] their transmits */
 	fa_aux *aux;          /* [samples] with FLIPAA_FLAGS_SIGNALS, else NULL */
 	float *out;           /* [tile][FA_CH] staged output: written out only when the
 	                         whole tile succeeded, so an aborted call writes nothing */
@@ -633,12 +667,20 @@ extern const fa_refiner fa_refiner_tree;
  * NULL when cfg->refine is NONE (nothing is refined). */
 const fa_refiner *fa_select_refiner(const flipaa_config *cfg);
 
-static inline void fa_encode_stored(const flipaa_frame *fr, const fa_stored *s, uint16_t e[4])
+static inline void fa_encode_colour(const flipaa_frame *fr, const float c[4], uint16_t e[4])
+{
+	e[0] = fa_encode(&fr->enc, c[0]);
+	e[1] = fa_encode(&fr->enc, c[1]);
+	e[2] = fa_encode(&fr->enc, c[2]);
+	e[3] = fr->cfg.use_transmit ? fa_encode_powf(c[FA_CH_TRANSMIT], 1.0f) : 0;
+}
+
+static inline void fa_encode_stored(const flipaa_frame *fr, const fa_stored *s, float t, uint16_t e[4])
 {
 	e[0] = fa_encode(&fr->enc, s->c[0]);
 	e[1] = fa_encode(&fr->enc, s->c[1]);
 	e[2] = fa_encode(&fr->enc, s->c[2]);
-	e[3] = fr->cfg.use_transmit ? fa_encode_powf(s->c[FA_CH_TRANSMIT], 1.0f) : 0;
+	e[3] = fr->cfg.use_transmit ? fa_encode_powf(t, 1.0f) : 0;
 }
 
 #endif /* FLIPAA_IMPL_H */

@@ -134,9 +134,13 @@ static void give_back_before(flipaa_frame *f, int y)
 	if (halo && need[FA_CLASS_H] != SIZE_MAX)
 		need[FA_CLASS_H] -= (size_t)(f->win.x0 - st->cls[FA_CLASS_H].pos0);
 	for (c = 0; c < FA_CLASSES; c++) {
+		const float *t;
 		if (need[c] == SIZE_MAX || need[c] <= f->released[c])
 			continue;
+		t = fa_store_tarray(st);
 		give_back(st->s + f->released[c], st->s + need[c]);
+		if (t)
+			give_back(t + f->released[c], t + need[c]);
 		f->released[c] = need[c];
 	}
 	{
@@ -200,6 +204,7 @@ flipaa_status flipaa_frame_create(const flipaa_config *cfg, int width, int heigh
 	if (!f)
 		return FLIPAA_ERROR_NOMEM;
 	memset(f, 0, sizeof *f);
+	atomic_init(&f->store.t, NULL);
 	f->cfg = *cfg;
 	f->width = width;
 	f->height = height;
@@ -265,6 +270,8 @@ void flipaa_frame_destroy(flipaa_frame *frame)
 		return;
 	cfg = frame->cfg;
 	fa_free(&cfg, frame->store.s);
+	if (frame->store.t_owned)
+		fa_free(&cfg, (void *)fa_store_tarray(&frame->store));
 	free(frame->rows_left);
 	fa_encoder_free(&cfg, &frame->enc);
 	fa_free(&cfg, frame->store.aux);
@@ -277,6 +284,7 @@ size_t flipaa_frame_bytes(const flipaa_frame *frame)
 		return 0;
 	return sizeof *frame + frame->enc.bytes + (frame->store.s ? frame->store.count * sizeof(fa_stored) +
 	                        (size_t)(frame->win.x1 - frame->win.x0) * (size_t)(frame->win.y1 - frame->win.y0) : 0) +
+	       (fa_store_tarray(&frame->store) ? frame->store.count * sizeof(float) : 0) +
 	       (frame->store.aux ? frame->store.count * sizeof(fa_aux) : 0);
 }
 

@@ -696,8 +696,9 @@ out:
 /* ---- the samples of a presample pass ------------------------------------ */
 /* A presample-only run keeps its window's primary samples in a file and the
  * render of the same window reads them instead of tracing them again.  The
- * file is the frame store as it is (FLIPAA_SAMPLE_BYTES per sample: the
- * linear colour, native byte order) after a text header naming what the
+ * file is the frame store's samples in order (FA_SAMPLES_RECORD bytes each:
+ * the linear r, g, b and transmit, native byte order) after a text header
+ * naming what the
  * encoded colours and the store's layout depend on:
  *
  *     flipaa-presample-samples 1
@@ -713,6 +714,11 @@ out:
  *     check HHHHHHHHHHHHHHHH            (FNV-1a 64 of everything before it)
  */
 #define FA_SAMPLES_MAGIC "flipaa-presample-samples"
+/* a record of the file: r, g, b and transmit (the store keeps transmit
+ * apart, and only when some sample's is not 0) */
+#define FA_SAMPLES_RECORD 16
+/* records composed or split per step of writing or reading */
+#define FA_SAMPLES_CHUNK 1024
 
 static int little_endian(void)
 {
@@ -731,7 +737,7 @@ static int samples_header(const flipaa_frame *fr, const char *tag, fa_text *t)
 	text_printf(t, "gamma %a\n", fr->cfg.gamma);
 	text_printf(t, "tag %s\n", tag);
 	text_printf(t, "layout rows\n");
-	text_printf(t, "records %zu %d %s\n", fr->store.count, FLIPAA_SAMPLE_BYTES, little_endian() ? "little" : "big");
+	text_printf(t, "records %zu %d %s\n", fr->store.count, FA_SAMPLES_RECORD, little_endian() ? "little" : "big");
 	if (t->failed) {
 		free(t->p);
 		t->p = NULL;
@@ -758,10 +764,11 @@ flipaa_status flipaa_samples_save(const flipaa_frame *frame, const char *tag, co
 	fa_text t;
 	FILE *fp;
 	char *tmp;
-	size_t bytes;
+	size_t bytes, i, n = 0;
 	uint64_t h;
 	flipaa_status st;
 	int ok;
+	_Static_assert(sizeof(float[4]) == FA_SAMPLES_RECORD, "a record is r, g, b, transmit");
 	if (!frame || !path)
 		return say(msg, msg_size, FLIPAA_ERROR_NULL, "no frame or file name");
 	if (!tag)
@@ -776,15 +783,25 @@ flipaa_status flipaa_samples_save(const flipaa_frame *frame, const char *tag, co
 		           FLIPAA_STATS_TAG_MAX);
 	if (!samples_header(frame, tag, &t))
 		return say(msg, msg_size, FLIPAA_ERROR_NOMEM, "out of memory");
-	bytes = frame->store.count * sizeof(fa_stored);
-	h = fnv1a64_more(fnv1a64(t.p, t.n), frame->store.s, bytes);
 	fp = part_open(path, what, &tmp, &st, msg, msg_size);
 	if (!fp) {
 		free(t.p);
 		return st;
 	}
+	h = fnv1a64(t.p, t.n);
 	ok = fwrite(t.p, 1, t.n, fp) == t.n;
-	ok = ok && fwrite(frame->store.s, 1, bytes, fp) == bytes;
+	for (i = 0; ok && i < frame->store.count; i += n) {
+		float rec[FA_SAMPLES_CHUNK][4];
+		size_t r;
+		n = frame->store.count - i < FA_SAMPLES_CHUNK ? frame->store.count - i : FA_SAMPLES_CHUNK;
+		for (r = 0; r < n; r++) {
+			memcpy(rec[r], frame->store.s[i + r].c, sizeof frame->store.s[i + r].c);
+			rec[r][3] = fa_store_t(&frame->store, i + r);
+		}
+		bytes = n * sizeof rec[0];
+		h = fnv1a64_more(h, rec, bytes);
+		ok = fwrite(rec, 1, bytes, fp) == bytes;
+	}
 	ok = ok && fprintf(fp, "check %016" PRIx64 "\n", h) > 0;
 	free(t.p);
 	return part_close(fp, tmp, path, what, ok, msg, msg_size);
@@ -796,7 +813,7 @@ flipaa_status flipaa_samples_load(flipaa_frame *frame, const char *tag, const ch
 	fa_text t;
 	FILE *fp;
 	char *head = NULL, check[64];
-	size_t bytes, got;
+	size_t bytes, got, i = 0, n = 0;
 	uint64_t h;
 	flipaa_status st = FLIPAA_OK;
 	if (!frame || !path)
@@ -843,13 +860,30 @@ flipaa_status flipaa_samples_load(flipaa_frame *frame, const char *tag, const ch
 			         "this render expects '%.*s' there", path, (int)(nl ? nl - (t.p + ls) : 0), t.p + ls);
 		goto out;
 	}
-	bytes = frame->store.count * sizeof(fa_stored);
-	if (fread(frame->store.s, 1, bytes, fp) != bytes ||
-	    !fgets(check, sizeof check, fp) || fgetc(fp) != EOF) {
+	h = fnv1a64(t.p, t.n);
+	for (i = 0; i < frame->store.count; i += n) {
+		float rec[FA_SAMPLES_CHUNK][4];
+		size_t r;
+		n = frame->store.count - i < FA_SAMPLES_CHUNK ? frame->store.count - i : FA_SAMPLES_CHUNK;
+		bytes = n * sizeof rec[0];
+		if (fread(rec, 1, bytes, fp) != bytes)
+			break;
+		h = fnv1a64_more(h, rec, bytes);
+		for (r = 0; r < n; r++) {
+			float *ta = (float *)fa_store_tarray(&frame->store);
+			memcpy(frame->store.s[i + r].c, rec[r], sizeof frame->store.s[i + r].c);
+			if (!ta && fa_bits_of(rec[r][3]) != 0 && !(ta = fa_store_need_t(&frame->cfg, &frame->store))) {
+				st = say(msg, msg_size, FLIPAA_ERROR_NOMEM, "out of memory");
+				goto out;
+			}
+			if (ta)
+				ta[i + r] = rec[r][3];
+		}
+	}
+	if (i < frame->store.count || !fgets(check, sizeof check, fp) || fgetc(fp) != EOF) {
 		st = say(msg, msg_size, FLIPAA_ERROR_STATS, "presample samples file '%s' is cut short or too long", path);
 		goto out;
 	}
-	h = fnv1a64_more(fnv1a64(t.p, t.n), frame->store.s, bytes);
 	{
 		char want[64];
 		snprintf(want, sizeof want, "check %016" PRIx64 "\n", h);
@@ -858,8 +892,12 @@ flipaa_status flipaa_samples_load(flipaa_frame *frame, const char *tag, const ch
 			         "presample samples file '%s': check sum does not match (the file was changed or damaged)", path);
 	}
 out:
-	if (st != FLIPAA_OK && frame->store.s)
+	if (st != FLIPAA_OK && frame->store.s) {
+		float *ta = (float *)fa_store_tarray(&frame->store);
 		memset(frame->store.s, 0, frame->store.count * sizeof(fa_stored));
+		if (ta)
+			memset(ta, 0, frame->store.count * sizeof *ta);
+	}
 	if (fp)
 		fclose(fp);
 	free(head);

@@ -74,7 +74,7 @@ void fa_noise_blocks(const flipaa_frame *fr, const fa_store *st, const flipaa_re
 	for (by = decide->y0; by < decide->y1; by = (by | 1) + 1) {
 		for (bx = decide->x0; bx < decide->x1; bx = (bx | 1) + 1) {
 			int y2 = fa_imin(by | 1, decide->y1 - 1), x2 = fa_imin(bx | 1, decide->x1 - 1), yy, xx;
-			const fa_stored *seen[16];
+			size_t seen[16];
 			fa_sample buf[16];
 			const fa_sample *smp[16];
 			int n = 0, s, t, k;
@@ -90,12 +90,12 @@ void fa_noise_blocks(const flipaa_frame *fr, const fa_store *st, const flipaa_re
 					fa_ref refs[4];
 					k = fa_pixel_refs(fr->cfg.primary, xx, yy, refs);
 					for (s = 0; s < k; s++) {
-						const fa_stored *q = &st->s[fa_store_index(st, &refs[s])];
+						const size_t q = fa_store_index(st, &refs[s]);
 						for (t = 0; t < n && seen[t] != q; t++)
 							;
 						if (t == n) {
 							seen[n] = q;
-							fa_expand_sample(fr, &buf[n], q);
+							fa_expand_sample(fr, &buf[n], st, q);
 							smp[n] = &buf[n];
 							n++;
 						}

@@ -17,7 +17,7 @@ enum {
 	PART_ROW_E, PART_ROW_BAD, PART_ROW_GMAX, PART_ROW_GSUM, PART_DECISION,
 	PART_PRIM_COLOUR, PART_REFINED_SUM, PART_COUNT, PART_PRIM_WEIGHT, PART_SAMPLES,
 	PART_OUT, PART_COUNTS, PART_ROW_SIG, PART_AUX, PART_ROW_SBAD, PART_ROW_IDX, PART_ROW_IDX_PREV,
-	PART_RESOLVE_IDX, PART_MEMO, PARTS
+	PART_RESOLVE_IDX, PART_MEMO, PART_SAMPLES_T, PARTS
 };
 
 flipaa_status fa_scratch_alloc(const flipaa_config *cfg, const fa_scratch_size *size, fa_scratch *sc)
@@ -29,13 +29,13 @@ flipaa_status fa_scratch_alloc(const flipaa_config *cfg, const fa_scratch_size *
 		16 * size->row, size->row, size->row, size->row, size->decide,
 		4 * FA_CH * size->resolve, FA_CH * size->resolve, size->resolve, size->resolve, size->samples,
 		FA_CH * size->tile, size->tile, sig * size->row, sig * size->samples, 4 * size->row, 4 * size->row,
-		4 * size->row, 4 * size->resolve, size->memo
+		4 * size->row, 4 * size->resolve, size->memo, size->samples
 	};
 	const size_t elem[PARTS] = {
 		sizeof(uint16_t), 1, sizeof(uint32_t), sizeof(uint32_t), 1,
 		sizeof(float), sizeof(float), sizeof(float), sizeof(float), sizeof(fa_stored),
 		sizeof(float), 1, 1, sizeof(fa_aux), 1, sizeof(size_t), sizeof(size_t), sizeof(size_t),
-		sizeof(fa_memo_entry)
+		sizeof(fa_memo_entry), sizeof(float)
 	};
 	size_t offset[PARTS], total = 0;
 	int q;
@@ -74,6 +74,7 @@ flipaa_status fa_scratch_alloc(const flipaa_config *cfg, const fa_scratch_size *
 	sc->rb.prev_k = 0;
 	sc->prim_idx = FA_PART(size_t *, PART_RESOLVE_IDX);
 	sc->memo = FA_PART(fa_memo_entry *, PART_MEMO);
+	sc->samples_t = FA_PART(float *, PART_SAMPLES_T);
 	sc->memo_mask = size->memo ? size->memo - 1 : 0;
 	if (sc->memo)
 		memset(sc->memo, 0xff, size->memo * sizeof *sc->memo);   /* every key SIZE_MAX */

@@ -95,10 +95,10 @@ uint8_t fa_pixel_signals(const flipaa_frame *fr, const fa_store *st, int i, int 
 		if (!texture)
 			continue;
 		/* encoded as the gradient kernel sees it (0 when non-finite) */
-		if (fa_stored_bad(&st->s[idx]))
+		if (fa_store_bad(st, idx))
 			e[a][0] = e[a][1] = e[a][2] = e[a][3] = 0;
 		else
-			fa_encode_stored(fr, &st->s[idx], e[a]);
+			fa_encode_stored(fr, &st->s[idx], fa_store_t(st, idx), e[a]);
 	}
 	for (a = 0; a < k; a++) {
 		for (b = a + 1; b < k; b++) {

@@ -48,20 +48,36 @@ static int gather_row(const flipaa_frame *fr, const fa_store *st, int x0, int j,
 {
 	size_t *idx = sc->prim_idx;
 	int k = fa_row_indices(fr->cfg.primary, st, x0, j, tw, idx), s, p;
+	const float *ta = fa_store_tarray(st);
 	for (p = 0; p < tw; p++)
 		sc->count[p] = 0.0f;
 	for (s = 0; s < k; s++) {
 		/* the slot's four channel rows, written out */
 		float *c0 = sc->prim_colour + (size_t)s * FA_CH * tw, *c1 = c0 + tw, *c2 = c1 + tw, *c3 = c2 + tw;
 		const size_t *ix = idx + (size_t)s * tw;
-		for (p = 0; p < tw; p++) {
-			const fa_stored *smp = &st->s[ix[p]];
-			int ok = !fa_stored_bad(smp);
-			c0[p] = ok ? smp->c[0] : 0.0f;
-			c1[p] = ok ? smp->c[1] : 0.0f;
-			c2[p] = ok ? smp->c[2] : 0.0f;
-			c3[p] = ok ? smp->c[3] : 0.0f;
-			sc->count[p] += ok ? 1.0f : 0.0f;
+		/* without a transmit array every transmit is 0: its own loop,
+		 * as the compiler does not split one on ta */
+		if (ta) {
+			for (p = 0; p < tw; p++) {
+				const fa_stored *smp = &st->s[ix[p]];
+				const float tv = ta[ix[p]];
+				int ok = !fa_stored_bad(smp, tv);
+				c0[p] = ok ? smp->c[0] : 0.0f;
+				c1[p] = ok ? smp->c[1] : 0.0f;
+				c2[p] = ok ? smp->c[2] : 0.0f;
+				c3[p] = ok ? tv : 0.0f;
+				sc->count[p] += ok ? 1.0f : 0.0f;
+			}
+		} else {
+			for (p = 0; p < tw; p++) {
+				const fa_stored *smp = &st->s[ix[p]];
+				int ok = !fa_stored_bad(smp, 0.0f);
+				c0[p] = ok ? smp->c[0] : 0.0f;
+				c1[p] = ok ? smp->c[1] : 0.0f;
+				c2[p] = ok ? smp->c[2] : 0.0f;
+				c3[p] = 0.0f;
+				sc->count[p] += ok ? 1.0f : 0.0f;
+			}
 		}
 	}
 	return k;
@@ -76,6 +92,7 @@ typedef struct halo_row {
 	int up, down;
 	size_t hstep, vstep;
 	const fa_qlayout *lay[2];   /* by i & 1 */
+	const float *ta;            /* the store's transmit array (fa_store_tarray) */
 } halo_row;
 
 static void halo_row_init(const flipaa_frame *fr, const fa_store *st, int j, halo_row *hr)
@@ -89,6 +106,7 @@ static void halo_row_init(const flipaa_frame *fr, const fa_store *st, int j, hal
 	hr->vstep = vc->pos_step;
 	hr->lay[0] = &fr->quad[(j & 1) << 1];
 	hr->lay[1] = &fr->quad[1 | ((j & 1) << 1)];
+	hr->ta = fa_store_tarray(st);
 }
 
 /* The halo of column p (image column i) of the row gather_row took
@@ -109,27 +127,31 @@ static void halo_indices(const halo_row *hr, const size_t *idx, int n, int p, in
 	at[FA_HALO_DOWN] = vi + hr->vstep;
 }
 
-/* The encoding of finite store sample idx, through the call's memo. */
-static const uint16_t *memo_encode(const flipaa_frame *fr, const fa_store *st, const fa_scratch *sc, size_t idx)
+/* The encoding of finite store sample idx, through the call's memo (ta:
+ * the store's transmit array). */
+static const uint16_t *memo_encode(const flipaa_frame *fr, const fa_store *st, const float *ta, const fa_scratch *sc,
+                                   size_t idx)
 {
 	fa_memo_entry *m = &sc->memo[idx & sc->memo_mask];
 	if (m->key != idx) {
-		fa_encode_stored(fr, &st->s[idx], m->e);
+		fa_encode_stored(fr, &st->s[idx], fa_t_at(ta, idx), m->e);
 		m->key = idx;
 	}
 	return m->e;
 }
 
 /* fa_expand_sample of store sample idx, its encoding through the memo. */
-static void memo_expand(const flipaa_frame *fr, const fa_store *st, const fa_scratch *sc, size_t idx, fa_sample *s)
+static void memo_expand(const flipaa_frame *fr, const fa_store *st, const float *ta, const fa_scratch *sc,
+                        size_t idx, fa_sample *s)
 {
 	const fa_stored *smp = &st->s[idx];
-	memcpy(s->c, smp->c, sizeof s->c);
-	s->bad = (uint8_t)fa_stored_bad(smp);
+	memcpy(s->c, smp->c, sizeof smp->c);
+	s->c[FA_CH_TRANSMIT] = fa_t_at(ta, idx);
+	s->bad = (uint8_t)fa_stored_bad(smp, s->c[FA_CH_TRANSMIT]);
 	if (s->bad)
 		memset(s->e, 0, sizeof s->e);
 	else
-		memcpy(s->e, memo_encode(fr, st, sc, idx), sizeof s->e);
+		memcpy(s->e, memo_encode(fr, st, ta, sc, idx), sizeof s->e);
 }
 
 /* A pixel to refine, column p of the row gather_row took: its primary
@@ -142,7 +164,7 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, const hal
 	px->j = j;
 	px->k = k;
 	for (s = 0; s < k; s++)
-		memo_expand(fr, st, sc, sc->prim_idx[(size_t)s * tw + p], &full[s]);
+		memo_expand(fr, st, hr->ta, sc, sc->prim_idx[(size_t)s * tw + p], &full[s]);
 	px->have_range = 0;
 	memset(px->lo, 0, sizeof px->lo);
 	memset(px->hi, 0, sizeof px->hi);
@@ -155,7 +177,7 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, const hal
 		halo_indices(hr, sc->prim_idx, tw, p, x, at, ok);
 		for (s = 0; s < 4; s++)
 			if (ok[s]) {
-				memo_expand(fr, st, sc, at[s], &px->halo[s]);
+				memo_expand(fr, st, hr->ta, sc, at[s], &px->halo[s]);
 				px->halo_ok[s] = 1;
 			}
 	}
@@ -171,6 +193,18 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, const hal
 	}
 }
 
+/* Two stored colours with their transmits, bit for bit the same. */
+static int same_bits(const fa_stored *a, float ta, const fa_stored *b, float tb)
+{
+	uint64_t a01, b01;
+	uint32_t a2, b2;
+	memcpy(&a01, a->c, sizeof a01);
+	memcpy(&b01, b->c, sizeof b01);
+	memcpy(&a2, &a->c[2], sizeof a2);
+	memcpy(&b2, &b->c[2], sizeof b2);
+	return ((a01 ^ b01) | (uint64_t)(a2 ^ b2) | (uint64_t)(fa_bits_of(ta) ^ fa_bits_of(tb))) == 0;
+}
+
 /* FLIPAA_FLAG_HALO for a pixel that is not refined, column p of the row
  * gather_row took: does a halo sample differ from the pixel's primary
  * nearest to it by more than the escalation threshold?  Every pixel of the
@@ -180,27 +214,30 @@ static int halo_refines(const flipaa_frame *fr, const fa_store *st, const halo_r
                         int n, int p, int i)
 {
 	const fa_qlayout *lay = hr->lay[i & 1];
+	const float *tarr = hr->ta;
 	const size_t *idx = sc->prim_idx;
 	size_t at[4];
 	int ok[4], h;
 	halo_indices(hr, idx, n, p, i, at, ok);
 	for (h = 0; h < 4; h++) {
 		const size_t ia = idx[(size_t)lay->halo_prim[h] * n + p];
-		const fa_stored *a, *b;
 		uint16_t ea[4];
+		float ta, tb;
 		if (!ok[h])
 			continue; /* outside the image */
-		a = &st->s[ia];
-		b = &st->s[at[h]];
-		if (memcmp(a, b, sizeof *a) == 0 || fa_stored_bad(a) || fa_stored_bad(b))
+		ta = fa_t_at(tarr, ia);
+		tb = fa_t_at(tarr, at[h]);
+		if (same_bits(&st->s[ia], ta, &st->s[at[h]], tb) || fa_stored_bad(&st->s[ia], ta) ||
+		    fa_stored_bad(&st->s[at[h]], tb))
 			continue;
 		/* a copy: b's look-up may take a's entry */
-		memcpy(ea, memo_encode(fr, st, sc, ia), sizeof ea);
-		if ((uint64_t)fa_gradient(ea, memo_encode(fr, st, sc, at[h])) > fr->escalate_above)
+		memcpy(ea, memo_encode(fr, st, tarr, sc, ia), sizeof ea);
+		if ((uint64_t)fa_gradient(ea, memo_encode(fr, st, tarr, sc, at[h])) > fr->escalate_above)
 			return 1;
 	}
 	return 0;
 }
+
 
 /* Row j of the tile: gather, refine where the decisions say so, weigh and
  * resolve into the staged output.  A pixel that is not refined resolves
@@ -358,6 +395,8 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 
 	if (pl.one_pass) {
 		own_store.s = sc.samples;
+		/* a tile's own store always has its transmits: the scratch is small */
+		atomic_init(&own_store.t, sc.samples_t);
 		own_store.aux = sc.aux;
 		status = fa_trace_store(frame, &own_store, NULL, &tr);
 		if (status != FLIPAA_OK)

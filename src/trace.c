@@ -209,22 +209,53 @@ void fa_encoder_free(const flipaa_config *cfg, fa_encoder *en)
 	en->start = NULL;
 }
 
-void fa_expand_sample(const flipaa_frame *fr, fa_sample *s, const fa_stored *st)
+/* c[4] finite: the sample's encoding; else bad, encoding 0 */
+static void expand(const flipaa_frame *fr, fa_sample *s)
 {
-	memcpy(s->c, st->c, sizeof s->c);
-	s->bad = (uint8_t)fa_stored_bad(st);
+	float z = (s->c[0] - s->c[0]) + (s->c[1] - s->c[1]) + (s->c[2] - s->c[2]) + (s->c[3] - s->c[3]);
+	s->bad = (uint8_t)(z != z);
 	if (s->bad)
 		s->e[0] = s->e[1] = s->e[2] = s->e[3] = 0;
 	else
-		fa_encode_stored(fr, st, s->e);
+		fa_encode_colour(fr, s->c, s->e);
+}
+
+void fa_expand_sample(const flipaa_frame *fr, fa_sample *s, const fa_store *st, size_t i)
+{
+	memcpy(s->c, st->s[i].c, sizeof st->s[i].c);
+	s->c[FA_CH_TRANSMIT] = fa_store_t(st, i);
+	expand(fr, s);
 }
 
 void fa_fill_sample(const flipaa_frame *fr, fa_sample *s, const fa_packet *p, int l)
 {
-	fa_stored st;
-	fa_store_colour(&st, p, l);
-	fa_expand_sample(fr, s, &st);
+	s->c[0] = p->r[l];
+	s->c[1] = p->g[l];
+	s->c[2] = p->b[l];
+	s->c[FA_CH_TRANSMIT] = fa_packet_t(p, l);
+	expand(fr, s);
 }
+
+float *fa_store_need_t(const flipaa_config *cfg, fa_store *st)
+{
+	float *t = atomic_load_explicit(&st->t, memory_order_acquire), *none = NULL;
+	size_t bytes;
+	if (t)
+		return t;
+	if (!fa_mul_size(st->count, sizeof *t, &bytes))
+		return NULL;
+	t = (float *)fa_alloc(cfg, bytes);
+	if (!t)
+		return NULL;
+	memset(t, 0, bytes);   /* the samples traced so far had transmit 0 */
+	if (!atomic_compare_exchange_strong_explicit(&st->t, &none, t, memory_order_acq_rel, memory_order_acquire)) {
+		fa_free(cfg, t);   /* another tile was first */
+		return none;
+	}
+	st->t_owned = 1;
+	return t;
+}
+
 
 /* The owner of a sample (fa_sample_owner) has one coordinate set by the
  * sample's line alone (y for H and C, x for V) and the other by its
@@ -252,6 +283,25 @@ static int owned_span(const flipaa_frame *fr, int c, const flipaa_rect *own, int
 	*lo = a;
 	*hi = b;
 	return 1;
+}
+
+/* Lane l of a traced packet into store sample i, *ta the store's transmit
+ * array as last seen (NULL: none yet; set when this transmit is the first
+ * that is not 0); FLIPAA_ERROR_NOMEM if the array cannot be had. */
+static inline flipaa_status fa_store_put(const flipaa_config *cfg, fa_store *st, float **ta, size_t i, const fa_packet *p, int l)
+{
+	const float tv = fa_packet_t(p, l);
+	st->s[i].c[0] = p->r[l];
+	st->s[i].c[1] = p->g[l];
+	st->s[i].c[2] = p->b[l];
+	if (!*ta && fa_bits_of(tv) != 0) {
+		*ta = fa_store_need_t(cfg, st);
+		if (!*ta)
+			return FLIPAA_ERROR_NOMEM;
+	}
+	if (*ta)
+		(*ta)[i] = tv;
+	return FLIPAA_OK;
 }
 
 flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_rect *own,
@@ -302,6 +352,7 @@ flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_
 			for (pg = pg0; pg <= pg1; pg++) {
 				fa_packet p;
 				size_t idx[4];
+				float *ta;
 				int l, any = 0;
 				for (l = 0; l < 4; l++) {
 					fa_ref r;
@@ -321,16 +372,17 @@ flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_
 					continue;
 				if (fa_trace_packet(tr, &p, FLIPAA_RAYS_PRIMARY))
 					return FLIPAA_ERROR_ABORTED;
+				/* another tile may have set the transmit array meanwhile */
+				ta = atomic_load_explicit(&st->t, memory_order_acquire);
 				for (l = 0; l < 4; l++) {
-					fa_stored *s;
 					/* idx[l] is set for valid lanes only */
 					if (!p.valid[l])
 						continue;
-					s = &st->s[idx[l]];
-					fa_store_colour(s, &p, l);
+					if (fa_store_put(&fr->cfg, st, &ta, idx[l], &p, l) != FLIPAA_OK)
+						return FLIPAA_ERROR_NOMEM;
 					if (st->aux)
 						fa_fill_aux(&st->aux[idx[l]], &hit, l);
-					if (fa_stored_bad(s))
+					if (fa_stored_bad(&st->s[idx[l]], fa_packet_t(&p, l)))
 						tr->stats->nonfinite_samples++;
 				}
 			}

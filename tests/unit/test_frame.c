@@ -698,6 +698,54 @@ static void nonfinite(void)
 	CHECK(st.pixels_refined == 16);
 }
 
+/* ---- the transmit array ------------------------------------------------- */
+/* grey 0.5 with transmit *t; filter NaN at pixel (0,0)'s top-edge sample
+ * when *t is negative (the sample is then non-finite, transmit 0) */
+static int flat_transmit(const flipaa_trace_args *a)
+{
+	const float t = *(const float *)a->user;
+	int l;
+	for (l = 0; l < 4; l++) {
+		int at0 = a->kind == FLIPAA_RAYS_PRIMARY && a->x[l] == 0.0 && a->y[l] == -0.5;
+		a->r[l] = a->g[l] = a->b[l] = 0.5f;
+		a->t[l] = t < 0.0f ? 0.0f : t;
+		a->f[l] = t < 0.0f && at0 ? NAN : 0.0f;
+	}
+	return 0;
+}
+
+/* Expected: the store keeps FLIPAA_SAMPLE_BYTES per sample while every
+ * transmit is 0, and FLIPAA_TRANSMIT_BYTES more per sample from the first
+ * one that is not; the transmits render as traced; a non-finite filter
+ * still makes its sample non-finite (it is kept as a NaN transmit). */
+static void transmit_store(void)
+{
+	const float ts[3] = { 0.0f, 0.25f, -1.0f };
+	int c;
+	for (c = 0; c < 3; c++) {
+		flipaa_config cfg;
+		flipaa_frame *f;
+		flipaa_rect all = { 0, 0, 8, 8 };
+		flipaa_stats st = { 0 };
+		float img[8 * 8 * 5];
+		size_t before;
+		int p;
+		flipaa_config_preset(&cfg, FLIPAA_PRESET_FAST);
+		CHECK_STATUS(flipaa_frame_create(&cfg, 8, 8, NULL, &f), FLIPAA_OK);
+		before = flipaa_frame_bytes(f);
+		CHECK_STATUS(flipaa_presample(f, &all, flat_transmit, (void *)&ts[c], &st), FLIPAA_OK);
+		CHECK(flipaa_frame_bytes(f) ==
+		      before + (ts[c] != 0.0f ? flipaa_frame_primary_samples(f) * FLIPAA_TRANSMIT_BYTES : 0));
+		CHECK(st.nonfinite_samples == (ts[c] < 0.0f ? 1u : 0u));
+		CHECK_STATUS(flipaa_frame_finish_presample(f), FLIPAA_OK);
+		CHECK_STATUS(flipaa_render_tile(f, &all, flat_transmit, (void *)&ts[c], img, 8 * 5, NULL, 0, NULL),
+		             FLIPAA_OK);
+		for (p = 0; p < 8 * 8; p++)
+			CHECK(img[p * 5 + 4] == (ts[c] < 0.0f ? 0.0f : ts[c]) && img[p * 5] == 0.5f);
+		flipaa_frame_destroy(f);
+	}
+}
+
 /* ---- one 1e6 pixel on black ---------------------------------------------- */
 /* Every ray inside pixel (5, 5)'s square, edges included, returns `hot`. */
 static int hot_pixel(const flipaa_trace_args *a)
@@ -1092,6 +1140,7 @@ int main(void)
 	halo();
 	thresholds();
 	nonfinite();
+	transmit_store();
 	hot_pixel_frame();
 	quadrants();
 	tree();
