@@ -504,7 +504,9 @@ flipaa_isa flipaa_frame_isa(const flipaa_frame *frame);
 
 /** Pass 1 of FRAME mode: trace the primary samples owned by the tile's
  *  pixels into the frame store.  @return FLIPAA_ERROR_STATE in other modes
- *  or after flipaa_frame_finish_presample. */
+ *  or after flipaa_frame_finish_presample; FLIPAA_ERROR_NOMEM when the first
+ *  transmit that is not 0 needs the store's transmit array (see "Memory")
+ *  and it cannot be allocated. */
 flipaa_status flipaa_presample(flipaa_frame *frame, const flipaa_rect *tile,
                                flipaa_trace_fn trace, void *user,
                                flipaa_stats *stats);
