@@ -256,7 +256,6 @@ float *fa_store_need_t(const flipaa_config *cfg, fa_store *st)
 	return t;
 }
 
-
 /* The owner of a sample (fa_sample_owner) has one coordinate set by the
  * sample's line alone (y for H and C, x for V) and the other by its
  * position alone, each non-decreasing in it, so the samples `own` owns are
@@ -288,7 +287,8 @@ static int owned_span(const flipaa_frame *fr, int c, const flipaa_rect *own, int
 /* Lane l of a traced packet into store sample i, *ta the store's transmit
  * array as last seen (NULL: none yet; set when this transmit is the first
  * that is not 0); FLIPAA_ERROR_NOMEM if the array cannot be had. */
-static inline flipaa_status fa_store_put(const flipaa_config *cfg, fa_store *st, float **ta, size_t i, const fa_packet *p, int l)
+static inline flipaa_status fa_store_put(const flipaa_config *cfg, fa_store *st, float **ta, size_t i,
+                                         const fa_packet *p, int l)
 {
 	const float tv = fa_packet_t(p, l);
 	st->s[i].c[0] = p->r[l];
