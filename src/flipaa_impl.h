@@ -86,7 +86,6 @@ typedef struct fa_store {
 	 * keep 12 bytes a sample.  Set once (fa_store_put), by whichever
 	 * presample tile meets the first transmit that is not 0. */
 	float *_Atomic t;
-	int t_owned;       /* the frame allocated t (fa_free it); a tile's store borrows scratch */
 	fa_aux *aux;       /* [count], NULL unless FLIPAA_FLAGS_SIGNALS */
 } fa_store;
 
@@ -342,15 +341,20 @@ static inline uint16_t fa_encode(const fa_encoder *en, float c)
 	return (uint16_t)e;
 }
 
-/* nonzero if a stored colour with transmit t has a NaN or infinite channel */
-static inline int fa_stored_bad(const fa_stored *s, float t)
+/* nonzero if one of r, g, b, t is NaN or infinite */
+static inline int fa_nonfinite(float r, float g, float b, float t)
 {
 	/* x - x is +0 for a finite x and NaN for an infinite or NaN one, so
 	 * one compare tests all four channels without a branch (every
 	 * gathered sample is tested; the library never builds with
 	 * -ffinite-math-only, which would fold x - x) */
-	float z = (s->c[0] - s->c[0]) + (s->c[1] - s->c[1]) + (s->c[2] - s->c[2]) + (t - t);
+	float z = (r - r) + (g - g) + (b - b) + (t - t);
 	return z != z;
+}
+/* The same of a stored colour with transmit t. */
+static inline int fa_stored_bad(const fa_stored *s, float t)
+{
+	return fa_nonfinite(s->c[0], s->c[1], s->c[2], t);
 }
 /* The same of store sample i. */
 static inline int fa_store_bad(const fa_store *st, size_t i)

@@ -113,6 +113,7 @@ static void give_back(const void *lo, const void *hi)
 static void give_back_before(flipaa_frame *f, int y)
 {
 	const fa_store *st = &f->store;
+	const float *t;
 	const int halo = fa_halo_on(&f->cfg);
 	size_t need[FA_CLASSES];
 	int c, dx, dy;
@@ -133,11 +134,10 @@ static void give_back_before(flipaa_frame *f, int y)
 		}
 	if (halo && need[FA_CLASS_H] != SIZE_MAX)
 		need[FA_CLASS_H] -= (size_t)(f->win.x0 - st->cls[FA_CLASS_H].pos0);
+	t = fa_store_tarray(st);
 	for (c = 0; c < FA_CLASSES; c++) {
-		const float *t;
 		if (need[c] == SIZE_MAX || need[c] <= f->released[c])
 			continue;
-		t = fa_store_tarray(st);
 		give_back(st->s + f->released[c], st->s + need[c]);
 		if (t)
 			give_back(t + f->released[c], t + need[c]);
@@ -270,8 +270,9 @@ void flipaa_frame_destroy(flipaa_frame *frame)
 		return;
 	cfg = frame->cfg;
 	fa_free(&cfg, frame->store.s);
-	if (frame->store.t_owned)
-		fa_free(&cfg, (void *)fa_store_tarray(&frame->store));
+	/* a frame's transmit array is its own (fa_store_need_t); only a tile's
+	 * store borrows scratch for it */
+	fa_free(&cfg, (void *)fa_store_tarray(&frame->store));
 	free(frame->rows_left);
 	fa_encoder_free(&cfg, &frame->enc);
 	fa_free(&cfg, frame->store.aux);

@@ -238,7 +238,6 @@ static int halo_refines(const flipaa_frame *fr, const fa_store *st, const halo_r
 	return 0;
 }
 
-
 /* Row j of the tile: gather, refine where the decisions say so, weigh and
  * resolve into the staged output.  A pixel that is not refined resolves
  * to the box of its finite primaries (weight 1 each, nothing added). */

@@ -212,8 +212,7 @@ void fa_encoder_free(const flipaa_config *cfg, fa_encoder *en)
 /* c[4] finite: the sample's encoding; else bad, encoding 0 */
 static void expand(const flipaa_frame *fr, fa_sample *s)
 {
-	float z = (s->c[0] - s->c[0]) + (s->c[1] - s->c[1]) + (s->c[2] - s->c[2]) + (s->c[3] - s->c[3]);
-	s->bad = (uint8_t)(z != z);
+	s->bad = (uint8_t)fa_nonfinite(s->c[0], s->c[1], s->c[2], s->c[3]);
 	if (s->bad)
 		s->e[0] = s->e[1] = s->e[2] = s->e[3] = 0;
 	else
@@ -252,7 +251,6 @@ float *fa_store_need_t(const flipaa_config *cfg, fa_store *st)
 		fa_free(cfg, t);   /* another tile was first */
 		return none;
 	}
-	st->t_owned = 1;
 	return t;
 }
 
