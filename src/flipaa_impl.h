@@ -149,11 +149,26 @@ static inline size_t fa_store_index(const fa_store *st, const fa_ref *r)
 int fa_row_indices(flipaa_primary primary, const fa_store *st, int x0, int j, int n, size_t *idx);
 /* The pixel of `win` that owns a sample in frame mode. */
 void fa_sample_owner(flipaa_primary primary, const flipaa_rect *win, const fa_ref *r, int *ox, int *oy);
-/* Refinement points for pixel (i, j), mirrored by parity; stratum is the
- * side of one jitter cell.  Returns 0, 4 or 16. */
-int fa_refine_points(flipaa_refine refine, int i, int j, double *u, double *v, double *stratum);
-/* Deterministic hash of a refinement sample, in [0, 1). */
-double fa_jitter_hash(int i, int j, int level, int s, int axis);
+/* Refinement points for pixel (i, j), mirrored by parity: *u and *v point
+ * at the pattern's constant tables; stratum is the side of one jitter cell.
+ * Returns 0 (*u, *v NULL), 4 or 16. */
+int fa_refine_points(flipaa_refine refine, int i, int j, const double **u, const double **v, double *stratum);
+/* Deterministic hash of a refinement sample, in [0, 1): a 64-bit mix
+ * (splitmix64 finaliser constants) of the sample's name, so the same
+ * position always gets the same offset, whatever the tiling.  Inline: a
+ * refined pixel asks for two per point. */
+static inline double fa_jitter_hash(int i, int j, int level, int s, int axis)
+{
+	uint64_t h = (uint64_t)(uint32_t)i * 0x9E3779B97F4A7C15ull;
+	h ^= (uint64_t)(uint32_t)j * 0xC2B2AE3D27D4EB4Full;
+	h ^= (uint64_t)(level * 64 + s * 2 + axis) * 0x165667B19E3779F9ull;
+	h ^= h >> 30;
+	h *= 0xBF58476D1CE4E5B9ull;
+	h ^= h >> 27;
+	h *= 0x94D049BB133111EBull;
+	h ^= h >> 31;
+	return (double)(h >> 11) * (1.0 / 9007199254740992.0);
+}
 
 /* The gradient between two encoded colours (r, g, b, t) in integer units,
  * |dr| + |dg| + |db| + |dt| (POV-Ray's own colour distance; t is 0 without

@@ -142,46 +142,53 @@ void fa_sample_owner(flipaa_primary primary, const flipaa_rect *win, const fa_re
 	}
 }
 
-/* RGSS-4: the standard 4x rotated grid. */
-static const double rgss_u[4] = { 0.375, 0.875, 0.125, 0.625 };
-static const double rgss_v[4] = { 0.125, 0.375, 0.625, 0.875 };
+/* The refinement patterns' points, [i & 1][j & 1] mirrored (x -> 1 - x for
+ * odd i, y -> 1 - y for odd j): constants, so a refined pixel reads its
+ * points instead of computing them (every value is exact in binary, so
+ * folding them here gives the numbers the arithmetic gave).
+ *
+ * RGSS-4: the standard 4x rotated grid, x in {3, 7, 1, 5} / 8 and y in
+ * {1, 3, 5, 7} / 8. */
+#define FA_MIRROR(odd, c) ((odd) ? 1.0 - (c) : (c))
+#define FA_RGSS_U(odd) { FA_MIRROR(odd, 0.375), FA_MIRROR(odd, 0.875), FA_MIRROR(odd, 0.125), FA_MIRROR(odd, 0.625) }
+#define FA_RGSS_V(odd) { FA_MIRROR(odd, 0.125), FA_MIRROR(odd, 0.375), FA_MIRROR(odd, 0.625), FA_MIRROR(odd, 0.875) }
+static const double rgss_u[2][4] = { FA_RGSS_U(0), FA_RGSS_U(1) };
+static const double rgss_v[2][4] = { FA_RGSS_V(0), FA_RGSS_V(1) };
 
 /* N-rooks-16: the standard 16x positions, in sixteenths (x and y are each a
  * permutation of 0..15).  We add half a cell (1/32) to both axes: as listed
  * the points average to 15/32, not 1/2, which would shift every refined
  * pixel by 1/32 px, and two of them lie on the pixel edge where FLIPTRI
- * already has samples ((0, 8/16) is FLIPTRI's left-edge point). */
-static const unsigned char nrooks_x16[16] = { 9, 7, 5, 12, 3, 10, 13, 11, 6, 8, 4, 2, 0, 15, 14, 1 };
-static const unsigned char nrooks_y16[16] = { 9, 5, 10, 7, 6, 13, 11, 3, 14, 1, 2, 12, 8, 4, 15, 0 };
+ * already has samples ((0, 8/16) is FLIPTRI's left-edge point).
+ *     x: 9, 7, 5, 12, 3, 10, 13, 11, 6, 8, 4, 2, 0, 15, 14, 1
+ *     y: 9, 5, 10, 7, 6, 13, 11, 3, 14, 1, 2, 12, 8, 4, 15, 0 */
+#define FA_NR(odd, c) FA_MIRROR(odd, ((c) + 0.5) / 16.0)
+#define FA_NROOKS_U(o) { FA_NR(o, 9), FA_NR(o, 7), FA_NR(o, 5), FA_NR(o, 12), FA_NR(o, 3), FA_NR(o, 10), \
+                         FA_NR(o, 13), FA_NR(o, 11), FA_NR(o, 6), FA_NR(o, 8), FA_NR(o, 4), FA_NR(o, 2), \
+                         FA_NR(o, 0), FA_NR(o, 15), FA_NR(o, 14), FA_NR(o, 1) }
+#define FA_NROOKS_V(o) { FA_NR(o, 9), FA_NR(o, 5), FA_NR(o, 10), FA_NR(o, 7), FA_NR(o, 6), FA_NR(o, 13), \
+                         FA_NR(o, 11), FA_NR(o, 3), FA_NR(o, 14), FA_NR(o, 1), FA_NR(o, 2), FA_NR(o, 12), \
+                         FA_NR(o, 8), FA_NR(o, 4), FA_NR(o, 15), FA_NR(o, 0) }
+static const double nrooks_u[2][16] = { FA_NROOKS_U(0), FA_NROOKS_U(1) };
+static const double nrooks_v[2][16] = { FA_NROOKS_V(0), FA_NROOKS_V(1) };
 
-int fa_refine_points(flipaa_refine refine, int i, int j, double *u, double *v, double *stratum)
+int fa_refine_points(flipaa_refine refine, int i, int j, const double **u, const double **v, double *stratum)
 {
-	int n, s;
 	if (refine == FLIPAA_REFINE_RGSS4) {
-		n = 4;
-		for (s = 0; s < 4; s++) {
-			u[s] = rgss_u[s];
-			v[s] = rgss_v[s];
-		}
+		*u = rgss_u[i & 1];
+		*v = rgss_v[j & 1];
 		*stratum = 0.25;
-	} else if (refine == FLIPAA_REFINE_NROOKS16) {
-		n = 16;
-		for (s = 0; s < 16; s++) {
-			u[s] = (nrooks_x16[s] + 0.5) / 16.0;
-			v[s] = (nrooks_y16[s] + 0.5) / 16.0;
-		}
+		return 4;
+	}
+	if (refine == FLIPAA_REFINE_NROOKS16) {
+		*u = nrooks_u[i & 1];
+		*v = nrooks_v[j & 1];
 		*stratum = 1.0 / 16.0;
-	} else {
-		*stratum = 0.0;
-		return 0;
+		return 16;
 	}
-	for (s = 0; s < n; s++) {
-		if (i & 1)
-			u[s] = 1.0 - u[s];
-		if (j & 1)
-			v[s] = 1.0 - v[s];
-	}
-	return n;
+	*u = *v = NULL;
+	*stratum = 0.0;
+	return 0;
 }
 
 /* Whether a stretch of positive length of the segment from (u0, v0) by
@@ -233,17 +240,18 @@ static int nearest_slot(const double *u, const double *v, int n, double x, doubl
 
 void fa_quadrant_layout(const flipaa_config *cfg, int i_odd, int j_odd, fa_qlayout *out)
 {
-	double u[FA_QSLOTS], v[FA_QSLOTS], ru[16], rv[16], stratum;
+	double u[FA_QSLOTS], v[FA_QSLOTS], stratum;
+	const double *ru, *rv;
 	int k = 0, n1, n2, a, b, s;
 	memset(out, 0, sizeof *out);
 	k = flipaa_primary_points(cfg->primary, i_odd, j_odd, u, v);
-	n1 = fa_refine_points(cfg->refine, i_odd, j_odd, ru, rv, &stratum);
+	n1 = fa_refine_points(cfg->refine, i_odd, j_odd, &ru, &rv, &stratum);
 	for (s = 0; s < n1; s++) {
 		u[k + s] = ru[s];
 		v[k + s] = rv[s];
 		out->quad1[s] = (uint8_t)quadrant_of(ru[s], rv[s]);
 	}
-	n2 = fa_refine_points(cfg->escalate, i_odd, j_odd, ru, rv, &stratum);
+	n2 = fa_refine_points(cfg->escalate, i_odd, j_odd, &ru, &rv, &stratum);
 	for (s = 0; s < n2; s++)
 		out->quad2[s] = (uint8_t)quadrant_of(ru[s], rv[s]);
 	/* the quadrants each short segment runs through: where two samples
@@ -283,21 +291,6 @@ void fa_quadrant_layout(const flipaa_config *cfg, int i_odd, int j_odd, fa_qlayo
 	}
 }
 
-double fa_jitter_hash(int i, int j, int level, int s, int axis)
-{
-	/* A 64-bit mix (splitmix64 finaliser constants) of the sample's name:
-	 * the same position always gets the same offset, whatever the tiling. */
-	uint64_t h = (uint64_t)(uint32_t)i * 0x9E3779B97F4A7C15ull;
-	h ^= (uint64_t)(uint32_t)j * 0xC2B2AE3D27D4EB4Full;
-	h ^= (uint64_t)(level * 64 + s * 2 + axis) * 0x165667B19E3779F9ull;
-	h ^= h >> 30;
-	h *= 0xBF58476D1CE4E5B9ull;
-	h ^= h >> 27;
-	h *= 0x94D049BB133111EBull;
-	h ^= h >> 31;
-	return (double)(h >> 11) * (1.0 / 9007199254740992.0);
-}
-
 int flipaa_primary_points(flipaa_primary primary, int i, int j, double u[4], double v[4])
 {
 	fa_ref refs[4];
@@ -318,10 +311,17 @@ int flipaa_primary_points(flipaa_primary primary, int i, int j, double u[4], dou
 
 int flipaa_refine_points(flipaa_refine refine, int i, int j, double u[16], double v[16])
 {
+	const double *pu, *pv;
 	double stratum;
+	int n, s;
 	if (i < 0 || j < 0 || i >= FLIPAA_MAX_DIM || j >= FLIPAA_MAX_DIM)
 		return 0;
-	return fa_refine_points(refine, i, j, u, v, &stratum);
+	n = fa_refine_points(refine, i, j, &pu, &pv, &stratum);
+	for (s = 0; s < n; s++) {
+		u[s] = pu[s];
+		v[s] = pv[s];
+	}
+	return n;
 }
 
 uint64_t flipaa_unique_primary_samples(flipaa_primary primary, const flipaa_rect *window)

@@ -215,8 +215,9 @@ static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, in
                                  flipaa_refine pattern, int level, float sum[FA_CH], fa_whole *w,
                                  fa_sample *keep, int *nkeep, fa_edge_set *es)
 {
-	double u[16], v[16], stratum;
-	int n = fa_refine_points(pattern, i, j, u, v, &stratum), base, l, ch;
+	const double *u, *v;
+	double stratum;
+	int n = fa_refine_points(pattern, i, j, &u, &v, &stratum), base, l, ch;
 	for (base = 0; base < n; base += 4) {
 		fa_packet p;
 		fa_sample smp[4];
@@ -418,9 +419,10 @@ static flipaa_status quadrant_level(const flipaa_frame *fr, const fa_tracer *tr,
                                     unsigned quadrants, fa_sample *keep, fa_quad_sums *qs,
                                     int *npoints, fa_edge_set *es)
 {
-	double u[16], v[16], stratum;
+	const double *u, *v;
+	double stratum;
 	int pick[16], npick = 0, n, s, l, ch, base;
-	n = fa_refine_points(pattern, i, j, u, v, &stratum);
+	n = fa_refine_points(pattern, i, j, &u, &v, &stratum);
 	*npoints = n;
 	for (s = 0; s < n; s++)
 		if ((quadrants >> quad[s]) & 1u)
