@@ -8,6 +8,13 @@ AC_CONFIG_HEADERS([config.h])
 AM_INIT_AUTOMAKE([foreign -Wall -Wno-portability subdir-objects color-tests silent-rules parallel-tests])
 AM_SILENT_RULES([yes])
 
+# -O3 unless CFLAGS says otherwise (AC_PROG_CC's default is -g -O2): the
+# refinement path is many small loops over 4 lanes, channels and samples,
+# which -O3 unrolls and vectorises (the 512x512 checker driver: 12.6 % fewer
+# instructions; libflipaa on checker_horizon in POV-Ray: 8 %).  Images do not
+# change: FLIPAA_CFLAGS below keeps floating point in source order, and
+# test_isa, the playback fields and the +AM4 baselines check the bits.
+: ${CFLAGS="-g -O3"}
 AC_PROG_CC
 AC_PROG_CXX
 AM_PROG_AR

@@ -105,10 +105,11 @@ s = s.replace(old, old + "\t\t--with-libflipaa=flipaa \\\n")
 s += """
 # flipaa: libflipaa (static) and flipaa-stats from the flipaa component,
 # with flipaa's own build, in flipaa/include and flipaa/lib where POV-Ray's
-# configure --with-libflipaa=flipaa looks for them
+# configure --with-libflipaa=flipaa looks for them; -O3 after Debian's
+# flags, as flipaa's configure defaults to (same images, fewer instructions)
 execute_before_dh_auto_configure:
 \tcd flipaa && ./configure --prefix=/usr --disable-shared --with-pic \\
-\t\tCFLAGS="$(CFLAGS)" CPPFLAGS="$(CPPFLAGS)" LDFLAGS="$(LDFLAGS)"
+\t\tCFLAGS="$(CFLAGS) -O3" CPPFLAGS="$(CPPFLAGS)" LDFLAGS="$(LDFLAGS)"
 \t$(MAKE) -C flipaa src/libflipaa.la src/flipaa-stats
 \tmkdir -p flipaa/include flipaa/lib
 \tcp flipaa/src/flipaa.h flipaa/include/flipaa.h
