@@ -31,6 +31,7 @@ static void encode_slot(const flipaa_frame *fr, const fa_store *st, const size_t
 {
 	size_t last = SIZE_MAX;
 	const float *ta = fa_store_tarray(st);
+	const int all_finite = fa_store_all_finite(st);
 	uint16_t v[4] = { 0, 0, 0, 0 };
 	uint8_t b = 0;
 	int p;
@@ -38,7 +39,7 @@ static void encode_slot(const flipaa_frame *fr, const fa_store *st, const size_t
 		if (idx[p] != last) {
 			const float t = fa_t_at(ta, idx[p]);
 			last = idx[p];
-			b = (uint8_t)fa_stored_bad(&st->s[last], t);
+			b = all_finite ? 0 : (uint8_t)fa_stored_bad(&st->s[last], t);
 			if (b)
 				memset(v, 0, sizeof v);
 			else

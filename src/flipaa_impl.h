@@ -87,6 +87,10 @@ typedef struct fa_store {
 	 * presample tile meets the first transmit that is not 0. */
 	float *_Atomic t;
 	fa_aux *aux;       /* [count], NULL unless FLIPAA_FLAGS_SIGNALS */
+	/* set (to 1, never back) when a sample that is not finite is stored:
+	 * while 0, which is nearly always, the readers of the hottest loops
+	 * skip the test of every sample (fa_store_all_finite) */
+	_Atomic int nonfinite;
 } fa_store;
 
 /* The transmit array, NULL while every transmit is 0.  The passes of a
@@ -95,6 +99,16 @@ typedef struct fa_store {
 static inline const float *fa_store_tarray(const fa_store *st)
 {
 	return atomic_load_explicit((float *_Atomic *)&st->t, memory_order_relaxed);
+}
+/* Every sample stored so far is finite.  Read once per row or call, after
+ * the pass that stored them (ordered by the caller, as fa_store_tarray). */
+static inline int fa_store_all_finite(const fa_store *st)
+{
+	return !atomic_load_explicit((_Atomic int *)&st->nonfinite, memory_order_relaxed);
+}
+static inline void fa_store_saw_nonfinite(fa_store *st)
+{
+	atomic_store_explicit(&st->nonfinite, 1, memory_order_relaxed);
 }
 /* Transmit i of a transmit array ta (fa_store_tarray, taken once per row
  * or call: an atomic load is not merged by the compiler). */

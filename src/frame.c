@@ -205,6 +205,7 @@ flipaa_status flipaa_frame_create(const flipaa_config *cfg, int width, int heigh
 		return FLIPAA_ERROR_NOMEM;
 	memset(f, 0, sizeof *f);
 	atomic_init(&f->store.t, NULL);
+	atomic_init(&f->store.nonfinite, 0);
 	f->cfg = *cfg;
 	f->width = width;
 	f->height = height;

@@ -872,6 +872,8 @@ flipaa_status flipaa_samples_load(flipaa_frame *frame, const char *tag, const ch
 		for (r = 0; r < n; r++) {
 			float *ta = (float *)fa_store_tarray(&frame->store);
 			memcpy(frame->store.s[i + r].c, rec[r], sizeof frame->store.s[i + r].c);
+			if (fa_nonfinite(rec[r][0], rec[r][1], rec[r][2], rec[r][3]))
+				fa_store_saw_nonfinite(&frame->store);
 			if (!ta && fa_bits_of(rec[r][3]) != 0 && !(ta = fa_store_need_t(&frame->cfg, &frame->store))) {
 				st = say(msg, msg_size, FLIPAA_ERROR_NOMEM, "out of memory");
 				goto out;

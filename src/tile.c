@@ -49,6 +49,23 @@ static int gather_row(const flipaa_frame *fr, const fa_store *st, int x0, int j,
 	size_t *idx = sc->prim_idx;
 	int k = fa_row_indices(fr->cfg.primary, st, x0, j, tw, idx), s, p;
 	const float *ta = fa_store_tarray(st);
+	if (!ta && fa_store_all_finite(st)) {
+		/* the common case: no transmit array, nothing non-finite */
+		for (s = 0; s < k; s++) {
+			float *c0 = sc->prim_colour + (size_t)s * FA_CH * tw, *c1 = c0 + tw, *c2 = c1 + tw, *c3 = c2 + tw;
+			const size_t *ix = idx + (size_t)s * tw;
+			for (p = 0; p < tw; p++) {
+				const fa_stored *smp = &st->s[ix[p]];
+				c0[p] = smp->c[0];
+				c1[p] = smp->c[1];
+				c2[p] = smp->c[2];
+				c3[p] = 0.0f;
+			}
+		}
+		for (p = 0; p < tw; p++)
+			sc->count[p] = (float)k;
+		return k;
+	}
 	for (p = 0; p < tw; p++)
 		sc->count[p] = 0.0f;
 	for (s = 0; s < k; s++) {
@@ -396,6 +413,7 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 		own_store.s = sc.samples;
 		/* a tile's own store always has its transmits: the scratch is small */
 		atomic_init(&own_store.t, sc.samples_t);
+		atomic_init(&own_store.nonfinite, 0);
 		own_store.aux = sc.aux;
 		status = fa_trace_store(frame, &own_store, NULL, &tr);
 		if (status != FLIPAA_OK)

@@ -349,7 +349,9 @@ flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_
 		for (lg = lg0; lg <= lg1; lg++) {
 			for (pg = pg0; pg <= pg1; pg++) {
 				fa_packet p;
-				size_t idx[4];
+				/* set for the valid lanes; zeroed so the compiler
+				 * sees every lane set */
+				size_t idx[4] = { 0, 0, 0, 0 };
 				float *ta;
 				int l, any = 0;
 				for (l = 0; l < 4; l++) {
@@ -380,8 +382,10 @@ flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_
 						return FLIPAA_ERROR_NOMEM;
 					if (st->aux)
 						fa_fill_aux(&st->aux[idx[l]], &hit, l);
-					if (fa_stored_bad(&st->s[idx[l]], fa_packet_t(&p, l)))
+					if (fa_stored_bad(&st->s[idx[l]], fa_packet_t(&p, l))) {
 						tr->stats->nonfinite_samples++;
+						fa_store_saw_nonfinite(st);
+					}
 				}
 			}
 		}

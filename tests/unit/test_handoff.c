@@ -375,6 +375,51 @@ static void samples_files(void)
 	free(img);
 }
 
+/* A flat frame with one primary sample that is not finite: H sample
+ * (3, 3.5), shared by pixels (3, 3) and (3, 4). */
+static int one_nan(const flipaa_trace_args *a)
+{
+	int l;
+	for (l = 0; l < 4; l++) {
+		int bad = a->kind == FLIPAA_RAYS_PRIMARY && a->x[l] == 3.0 && a->y[l] == 3.5;
+		a->r[l] = bad ? NAN : 0.25f;
+		a->g[l] = a->b[l] = 0.5f;
+		a->f[l] = a->t[l] = 0.0f;
+	}
+	return 0;
+}
+
+/* A loaded samples file with a non-finite sample renders like the frame
+ * that traced it: the load tells the store that a sample is not finite
+ * (fa_store_all_finite), so the readers test them again. */
+static void samples_nonfinite(void)
+{
+	enum { SW = 16, SH = 12 };
+	flipaa_config cfg;
+	flipaa_rect whole = { 0, 0, SW, SH };
+	float ref[SW * SH * 5], img[SW * SH * 5];
+	char msg[1024];
+	flipaa_frame *f;
+	int k, p;
+	flipaa_config_preset(&cfg, FLIPAA_PRESET_FAST);
+	for (k = 0; k < 2; k++) {
+		float *out = k ? img : ref;
+		CHECK_STATUS(flipaa_frame_create(&cfg, SW, SH, NULL, &f), FLIPAA_OK);
+		if (k)
+			CHECK_STATUS(flipaa_samples_load(f, "nan", tmp_path("nan.samples"), msg, sizeof msg), FLIPAA_OK);
+		else
+			CHECK_STATUS(flipaa_presample(f, &whole, one_nan, NULL, NULL), FLIPAA_OK);
+		CHECK_STATUS(flipaa_frame_finish_presample(f), FLIPAA_OK);
+		if (!k)
+			CHECK_STATUS(flipaa_samples_save(f, "nan", tmp_path("nan.samples"), msg, sizeof msg), FLIPAA_OK);
+		CHECK_STATUS(flipaa_render_tile(f, &whole, one_nan, NULL, out, (size_t)SW * 5, NULL, 0, NULL), FLIPAA_OK);
+		flipaa_frame_destroy(f);
+	}
+	for (p = 0; p < SW * SH * 5; p++)
+		CHECK(isfinite(img[p]));
+	CHECK(memcmp(img, ref, sizeof img) == 0);
+}
+
 int main(void)
 {
 	static const flipaa_preset presets[] = { FLIPAA_PRESET_FAST, FLIPAA_PRESET_HIGH, FLIPAA_PRESET_PAPER_TRI,
@@ -400,6 +445,7 @@ int main(void)
 	       cases, own_differs);
 	refusals();
 	samples_files();
+	samples_nonfinite();
 	{
 		char cmd[300];
 		snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
