@@ -147,18 +147,23 @@ static uint64_t pixel_gmax(const flipaa_frame *fr, int i, int j)
  * which some pixel has FA_DECIDE_SELF. */
 static void decide_blocks(const flipaa_rect *decide, uint8_t *decision)
 {
-	int dw = decide->x1 - decide->x0, by, bx;
+	const int dw = decide->x1 - decide->x0;
+	int by;
 	for (by = decide->y0; by < decide->y1; by = (by | 1) + 1) {
-		for (bx = decide->x0; bx < decide->x1; bx = (bx | 1) + 1) {
-			int y2 = fa_imin(by | 1, decide->y1 - 1), x2 = fa_imin(bx | 1, decide->x1 - 1), yy, xx;
-			uint8_t any = 0;
-			for (yy = by; yy <= y2; yy++)
-				for (xx = bx; xx <= x2; xx++)
-					any |= decision[(size_t)(yy - decide->y0) * dw + (xx - decide->x0)] & FA_DECIDE_SELF;
-			if (any)
-				for (yy = by; yy <= y2; yy++)
-					for (xx = bx; xx <= x2; xx++)
-						decision[(size_t)(yy - decide->y0) * dw + (xx - decide->x0)] |= FA_DECIDE_BLOCK;
+		/* the block's rows inside `decide` (one where it is cut), and
+		 * its columns: bx and bx + 1, or bx alone at a cut */
+		uint8_t *r0 = decision + (size_t)(by - decide->y0) * dw;
+		uint8_t *r1 = !(by & 1) && by + 1 < decide->y1 ? r0 + dw : r0;
+		int x = 0;
+		while (x < dw) {
+			const int x2 = ((decide->x0 + x) & 1) || x + 1 == dw ? x : x + 1;
+			if ((r0[x] | r0[x2] | r1[x] | r1[x2]) & FA_DECIDE_SELF) {
+				r0[x] |= FA_DECIDE_BLOCK;
+				r0[x2] |= FA_DECIDE_BLOCK;
+				r1[x] |= FA_DECIDE_BLOCK;
+				r1[x2] |= FA_DECIDE_BLOCK;
+			}
+			x = x2 + 1;
 		}
 	}
 }

@@ -110,6 +110,7 @@ typedef struct halo_row {
 	size_t hstep, vstep;
 	const fa_qlayout *lay[2];   /* by i & 1 */
 	const float *ta;            /* the store's transmit array (fa_store_tarray) */
+	int plain;                  /* no transmit array and every sample finite */
 } halo_row;
 
 static void halo_row_init(const flipaa_frame *fr, const fa_store *st, int j, halo_row *hr)
@@ -124,6 +125,7 @@ static void halo_row_init(const flipaa_frame *fr, const fa_store *st, int j, hal
 	hr->lay[0] = &fr->quad[(j & 1) << 1];
 	hr->lay[1] = &fr->quad[1 | ((j & 1) << 1)];
 	hr->ta = fa_store_tarray(st);
+	hr->plain = !hr->ta && fa_store_all_finite(st);
 }
 
 /* The halo of column p (image column i) of the row gather_row took
@@ -210,8 +212,8 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, const hal
 	}
 }
 
-/* Two stored colours with their transmits, bit for bit the same. */
-static int same_bits(const fa_stored *a, float ta, const fa_stored *b, float tb)
+/* Two stored colours, bit for bit the same. */
+static int same_colour(const fa_stored *a, const fa_stored *b)
 {
 	uint64_t a01, b01;
 	uint32_t a2, b2;
@@ -219,7 +221,13 @@ static int same_bits(const fa_stored *a, float ta, const fa_stored *b, float tb)
 	memcpy(&b01, b->c, sizeof b01);
 	memcpy(&a2, &a->c[2], sizeof a2);
 	memcpy(&b2, &b->c[2], sizeof b2);
-	return ((a01 ^ b01) | (uint64_t)(a2 ^ b2) | (uint64_t)(fa_bits_of(ta) ^ fa_bits_of(tb))) == 0;
+	return ((a01 ^ b01) | (uint64_t)(a2 ^ b2)) == 0;
+}
+
+/* Two stored colours with their transmits, bit for bit the same. */
+static int same_bits(const fa_stored *a, float ta, const fa_stored *b, float tb)
+{
+	return fa_bits_of(ta) == fa_bits_of(tb) && same_colour(a, b);
 }
 
 /* FLIPAA_FLAG_HALO for a pixel that is not refined, column p of the row
@@ -242,11 +250,17 @@ static int halo_refines(const flipaa_frame *fr, const fa_store *st, const halo_r
 		float ta, tb;
 		if (!ok[h])
 			continue; /* outside the image */
-		ta = fa_t_at(tarr, ia);
-		tb = fa_t_at(tarr, at[h]);
-		if (same_bits(&st->s[ia], ta, &st->s[at[h]], tb) || fa_stored_bad(&st->s[ia], ta) ||
-		    fa_stored_bad(&st->s[at[h]], tb))
-			continue;
+		if (hr->plain) {
+			/* transmits all 0, nothing non-finite */
+			if (same_colour(&st->s[ia], &st->s[at[h]]))
+				continue;
+		} else {
+			ta = fa_t_at(tarr, ia);
+			tb = fa_t_at(tarr, at[h]);
+			if (same_bits(&st->s[ia], ta, &st->s[at[h]], tb) || fa_stored_bad(&st->s[ia], ta) ||
+			    fa_stored_bad(&st->s[at[h]], tb))
+				continue;
+		}
 		/* a copy: b's look-up may take a's entry */
 		memcpy(ea, memo_encode(fr, st, tarr, sc, ia), sizeof ea);
 		if ((uint64_t)fa_gradient(ea, memo_encode(fr, st, tarr, sc, at[h])) > fr->escalate_above)

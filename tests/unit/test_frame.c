@@ -645,6 +645,59 @@ static void tree(void)
 		CHECK(img[i * 5] == 0.5f);
 }
 
+/* ---- 2x2 blocks cut by a window ------------------------------------------- */
+/* Bright above y = 2.6: of the rows from 3 on, only row 3 (odd: its corner
+ * sample at y = 2.5 on top, its edge samples at 3 and 3.5) sees a difference */
+static float above_26(const void *user, double x, double y)
+{
+	(void)user;
+	(void)x;
+	return y < 2.6 ? 1.0f : 0.0f;
+}
+
+static int trace_above_26(const flipaa_trace_args *a)
+{
+	return tu_trace_grey(a, above_26);
+}
+
+/* A window starting at an odd row cuts the block of rows 2 and 3: row 3 is
+ * a block of its own, so its decisions do not spread to row 4 (whose block
+ * is rows 4 and 5); likewise for an odd first column, on the transposed
+ * scene. */
+static float left_of_26(const void *user, double x, double y)
+{
+	return above_26(user, y, x);
+}
+
+static int trace_left_of_26(const flipaa_trace_args *a)
+{
+	return tu_trace_grey(a, left_of_26);
+}
+
+static void cut_blocks(void)
+{
+	flipaa_config cfg;
+	flipaa_stats st;
+	flipaa_rect rows = { 0, 3, 8, 9 }, cols = { 3, 0, 9, 8 };
+	float img[12 * 12 * 5];
+	uint8_t counts[12 * 12];
+	int x, y;
+	flipaa_config_preset(&cfg, FLIPAA_PRESET_PAPER_TRI);
+	cfg.flags = FLIPAA_FLAG_BLOCK2X2;
+	memset(&st, 0, sizeof st);
+	CHECK_STATUS(tu_render(&cfg, 8, 12, &rows, 8, 6, trace_above_26, NULL, img, counts, &st, NULL), FLIPAA_OK);
+	CHECK(st.pixels_refined == 8);
+	for (y = 3; y < 9; y++)
+		for (x = 0; x < 8; x++)
+			CHECK((counts[y * 8 + x] > 3) == (y == 3));
+	memset(&st, 0, sizeof st);
+	CHECK_STATUS(tu_render(&cfg, 12, 8, &cols, 6, 8, trace_left_of_26, NULL, img, counts, &st, NULL), FLIPAA_OK);
+	CHECK(st.pixels_refined == 8);
+	for (y = 0; y < 8; y++)
+		for (x = 3; x < 9; x++)
+			CHECK((counts[y * 12 + x] > 3) == (x == 3));
+}
+
 /* ---- non-finite samples -------------------------------------------------- */
 static int nan_at_origin(const flipaa_trace_args *a)
 {
@@ -1140,6 +1193,7 @@ int main(void)
 	halo();
 	thresholds();
 	nonfinite();
+	cut_blocks();
 	transmit_store();
 	hot_pixel_frame();
 	quadrants();
