@@ -60,10 +60,20 @@ int fa_row_indices(flipaa_primary primary, const fa_store *st, int x0, int j, in
 	}
 	for (s = 0; s < k; s++) {
 		size_t i = at[s], *out = idx + (size_t)s * n;
-		for (p = 0; p < n; p++) {
-			out[p] = i;
-			i += step[(x0 + p) & 1][s];
+		const size_t even = step[0][s], odd = step[1][s];
+		p = 0;
+		if (n > 0 && (x0 & 1)) {
+			out[p++] = i;
+			i += odd;
 		}
+		/* from an even pixel on, two at a time */
+		for (; p + 1 < n; p += 2) {
+			out[p] = i;
+			out[p + 1] = i + even;
+			i += even + odd;
+		}
+		if (p < n)
+			out[p] = i;
 	}
 	return k;
 }
