@@ -181,6 +181,8 @@ void fa_decide_frame(flipaa_frame *fr)
 		uint8_t *d = fr->decision + (size_t)(j - win->y0) * ww;
 		for (p = 0; p < ww; p++) {
 			unsigned b = d[p];
+			/* bucket 0 is a largest gradient of 0 exactly */
+			const uint8_t flat = !texture && b == 0 ? FA_DECIDE_FLAT : 0;
 			if (b == tb && fr->refine_above < 4u * FA_ENC_ONE)
 				d[p] = pixel_gmax(fr, win->x0 + p, j) > fr->refine_above ? FA_DECIDE_SELF : 0;
 			else
@@ -193,6 +195,7 @@ void fa_decide_frame(flipaa_frame *fr)
 					sig |= FA_SIG_COLOUR;
 				d[p] = fa_signals_decide(d[p], sig);
 			}
+			d[p] |= flat;
 		}
 	}
 	if (fr->cfg.flags & FLIPAA_FLAG_BLOCK2X2) {
@@ -207,6 +210,7 @@ void fa_decide(const flipaa_frame *fr, const fa_store *st, const flipaa_rect *de
 {
 	const flipaa_config *cfg = &fr->cfg;
 	int dw = decide->x1 - decide->x0, pairs = fa_primary_pairs(cfg->primary), j, p;
+	const int texture = (cfg->flags & FLIPAA_FLAG_TEXTURE_GRADIENT) != 0;
 	fa_rowbuf *rb = &sc->rb;
 	for (j = decide->y0; j < decide->y1; j++) {
 		rb->n = dw;
@@ -216,6 +220,8 @@ void fa_decide(const flipaa_frame *fr, const fa_store *st, const flipaa_rect *de
 			uint8_t d = (rb->bad[p] || (uint64_t)rb->gmax[p] > fr->refine_above) ? FA_DECIDE_SELF : 0;
 			if (rb->sig)
 				d = fa_signals_decide(d, rb->sig[p]);
+			if (!texture && !rb->bad[p] && rb->gmax[p] == 0)
+				d |= FA_DECIDE_FLAT;
 			sc->decision[(size_t)(j - decide->y0) * dw + p] = d;
 			if (mean_of && !rb->bad[p] && x >= mean_of->x0 && x < mean_of->x1 &&
 			    j >= mean_of->y0 && j < mean_of->y1) {

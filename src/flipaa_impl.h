@@ -562,6 +562,11 @@ void fa_scratch_free(const flipaa_config *cfg, fa_scratch *sc);
 /* what the first-hit signals did (counted; they never refine by themselves) */
 #define FA_DECIDE_OBJECT 0x4u /* SELF from the object signal alone */
 #define FA_DECIDE_QUIET  0x8u /* the colour gradient exceeds, the texture-aware one does not */
+/* every primary sample finite and of one encoding (largest colour gradient
+ * 0): a halo sample of a neighbour that is FLAT too has that encoding, as
+ * 4-neighbours share a primary sample (FLIPTRI), so the halo test passes
+ * them over (tile.c); never set with FLIPAA_FLAG_TEXTURE_GRADIENT */
+#define FA_DECIDE_FLAT   0x10u
 
 /* Gradients of the pixels (x0 .. x0 + rb->n - 1, j) from store st. */
 void fa_row_gradients(const flipaa_frame *fr, const fa_store *st, int x0, int j, fa_rowbuf *rb);

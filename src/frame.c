@@ -144,7 +144,9 @@ static void give_back_before(flipaa_frame *f, int y)
 		f->released[c] = need[c];
 	}
 	{
-		size_t row = (size_t)(f->win.x1 - f->win.x0), upto = (size_t)(y - f->win.y0) * row;
+		/* FLIPAA_FLAG_HALO: row y also reads the decisions of row y - 1 */
+		size_t row = (size_t)(f->win.x1 - f->win.x0),
+		       upto = (size_t)(y - f->win.y0 - (halo && y > f->win.y0)) * row;
 		if (upto > f->released[FA_CLASSES]) {
 			give_back(f->decision + f->released[FA_CLASSES], f->decision + upto);
 			f->released[FA_CLASSES] = upto;

@@ -282,6 +282,10 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 	const flipaa_rect *dr = pl->one_pass ? &pl->decide : &fr->win;
 	const uint8_t *drow = (pl->one_pass ? sc->decision : fr->decision) +
 	                      (size_t)(j - dr->y0) * (size_t)(dr->x1 - dr->x0) + (size_t)(tile->x0 - dr->x0);
+	const size_t dstride = (size_t)(dr->x1 - dr->x0);
+	/* the rows above and below in the decisions, where they have them */
+	const uint8_t *dup = j > dr->y0 ? drow - dstride : NULL, *ddown = j + 1 < dr->y1 ? drow + dstride : NULL;
+	const int cx = tile->x0 - dr->x0;
 	uint8_t *counts = sc->counts + (size_t)(j - tile->y0) * tw;
 	fa_resolve_job job;
 	halo_row hr;
@@ -311,8 +315,14 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 			 * than the escalation threshold (a neighbour's edge sample
 			 * sees what its own three do not); not where detection
 			 * compares texture-aware colours, which this would undo */
-			if (!fa_halo_on(&fr->cfg) || (fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT) ||
-			    !halo_refines(fr, st, &hr, sc, tw, p, tile->x0 + p))
+			if (!fa_halo_on(&fr->cfg) || (fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT))
+				continue;
+			/* a flat pixel among flat neighbours: its halo samples
+			 * have its encoding (FA_DECIDE_FLAT) */
+			if ((drow[p] & FA_DECIDE_FLAT) && dup && ddown && cx + p > 0 && cx + p + 1 < (int)dstride &&
+			    (drow[p - 1] & dup[p] & ddown[p] & drow[p + 1] & FA_DECIDE_FLAT))
+				continue;
+			if (!halo_refines(fr, st, &hr, sc, tw, p, tile->x0 + p))
 				continue;
 		}
 		gather_refined(fr, st, &hr, tile->x0 + p, j, p, tw, k, sc, &px, full);
