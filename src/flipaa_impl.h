@@ -327,6 +327,7 @@ typedef struct fa_encoder {
 	float inv_gamma;
 	int linear;                    /* inv_gamma == 1: no table */
 	int one_step;                  /* no bucket holds two thresholds */
+	int table_one_step;            /* !linear && one_step: fa_encode's short way */
 	float *up;                     /* [FA_ENC_ONE + 2]: up[FA_ENC_ONE + 1] = 2 stops the count */
 	uint16_t *start;               /* enc of each bucket's first float */
 	uint32_t first[FA_ENC_OCTAVES];/* each exponent's first bucket */
@@ -352,7 +353,9 @@ flipaa_status fa_encoder_init(const flipaa_config *cfg, fa_encoder *en);
 void fa_encoder_free(const flipaa_config *cfg, fa_encoder *en);
 /* The encoding by powf, the specification the table follows. */
 uint16_t fa_encode_powf(float c, float inv_gamma);
-static inline uint16_t fa_encode(const fa_encoder *en, float c)
+/* fa_encode for every case: 0 and below, 1 and above, NaN (0), linear,
+ * and a table whose buckets need counting. */
+static inline uint16_t fa_encode_any(const fa_encoder *en, float c)
 {
 	uint32_t u, e;
 	if (!(c > 0.0f))
@@ -368,6 +371,18 @@ static inline uint16_t fa_encode(const fa_encoder *en, float c)
 	while (c >= en->up[e + 1])
 		e++;
 	return (uint16_t)e;
+}
+
+static inline uint16_t fa_encode(const fa_encoder *en, float c)
+{
+	/* the common case first: 0 < c < 1 (the bits of the positive floats
+	 * below 1, in one unsigned compare) with a one-step table */
+	const uint32_t u = fa_bits_of(c);
+	if (u - 1u < 0x3f7fffffu && en->table_one_step) {
+		const uint32_t e = en->start[en->first[u >> 23] + ((u & 0x7fffffu) >> en->shift[u >> 23])];
+		return (uint16_t)(e + (c >= en->up[e + 1]));
+	}
+	return fa_encode_any(en, c);
 }
 
 /* nonzero if one of r, g, b, t is NaN or infinite */

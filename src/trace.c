@@ -180,6 +180,7 @@ flipaa_status fa_encoder_init(const flipaa_config *cfg, fa_encoder *en)
 		extra--;
 	}
 	en->one_step = extra == 0;
+	en->table_one_step = en->one_step;
 	en->start = (uint16_t *)fa_alloc(cfg, (size_t)nb * sizeof(uint16_t));
 	if (!en->start) {
 		fa_free(cfg, en->up);
