@@ -442,6 +442,11 @@ struct flipaa_frame {
 	uint64_t escalate_above;  /* integer units: escalate when a range or pair exceeds it */
 	const fa_refiner *refiner;/* chosen once from cfg; NULL when cfg.refine is NONE */
 	fa_qlayout quad[4];       /* FLIPAA_FLAG_QUADRANTS: by parity i&1 | (j&1)<<1 */
+	/* each primary slot's position in a pixel, by the same parity
+	 * (flipaa_primary_points): the patterns' points are quarters, so these
+	 * are exactly what x - (i - 0.5) gives every pixel of that parity
+	 * (test_patterns, parity_positions) */
+	double prim_u[4][4], prim_v[4][4];
 
 	atomic_uint_fast64_t grad_sum;   /* exact: integer gradient units */
 	atomic_uint_fast64_t grad_count;

@@ -220,6 +220,11 @@ flipaa_status flipaa_frame_create(const flipaa_config *cfg, int width, int heigh
 	atomic_init(&f->grad_sum, 0);
 	atomic_init(&f->grad_count, 0);
 	f->refiner = fa_select_refiner(cfg);
+	{
+		int par;
+		for (par = 0; par < 4; par++)
+			flipaa_primary_points(cfg->primary, par & 1, par >> 1, f->prim_u[par], f->prim_v[par]);
+	}
 	if ((cfg->flags & FLIPAA_FLAG_QUADRANTS) || fa_halo_on(cfg)) {
 		int par;
 		for (par = 0; par < 4; par++)

@@ -60,17 +60,15 @@ static void set_refine_lane(const flipaa_frame *fr, fa_packet *p, int l, int i, 
  * in it (resolve_edge.c) */
 static void edge_primaries(const flipaa_frame *fr, const fa_pixel *px, fa_edge_set *es)
 {
-	fa_ref refs[4];
-	int k = fa_pixel_refs(fr->cfg.primary, px->i, px->j, refs), s;
-	es->n = 0;
-	for (s = 0; s < k; s++) {
-		double x, y;
-		fa_sample_position(fr->cfg.primary, &refs[s], &x, &y);
-		es->u[es->n] = x - (px->i - 0.5);
-		es->v[es->n] = y - (px->j - 0.5);
-		es->s[es->n] = *px->prim[s];
-		es->n++;
+	/* the positions by parity (exact: flipaa_frame.prim_u) */
+	const int par = (px->i & 1) | ((px->j & 1) << 1);
+	int s;
+	for (s = 0; s < px->k; s++) {
+		es->u[s] = fr->prim_u[par][s];
+		es->v[s] = fr->prim_v[par][s];
+		es->s[s] = *px->prim[s];
 	}
+	es->n = px->k;
 }
 
 static void edge_add(fa_edge_set *es, int i, int j, const fa_packet *p, int l, const fa_sample *smp)

@@ -163,6 +163,32 @@ static void quadrant_shares(void)
 	}
 }
 
+/* The patterns' points are quarters (FLIPAA_FLIPQUAD_A 0.25), so a
+ * primary's position in its pixel is exact however far the pixel is from
+ * the origin: the edge-directed resolve takes it from the pixel's parity
+ * (flipaa_frame.prim_u) instead of x - (i - 0.5), and must get the same
+ * number. */
+static void parity_positions(void)
+{
+	static const int at[] = { 0, 1, 2, 3, 1022, 1023, 4093, 4094, 65535, 65536, 1048575, 1048576 };
+	const int n = (int)(sizeof at / sizeof at[0]);
+	int prim, a, b, s;
+	for (prim = FLIPAA_PRIMARY_FLIPTRI; prim <= FLIPAA_PRIMARY_FLIPQUAD; prim++)
+		for (a = 0; a < n; a++)
+			for (b = 0; b < n; b++) {
+				const int i = at[a], j = at[b];
+				fa_ref refs[4];
+				double pu[4], pv[4];
+				int k = fa_pixel_refs((flipaa_primary)prim, i, j, refs);
+				CHECK(flipaa_primary_points((flipaa_primary)prim, i & 1, j & 1, pu, pv) == k);
+				for (s = 0; s < k; s++) {
+					double x, y;
+					fa_sample_position((flipaa_primary)prim, &refs[s], &x, &y);
+					CHECK(x - (i - 0.5) == pu[s] && y - (j - 0.5) == pv[s]);
+				}
+			}
+}
+
 /* The store's layout (patterns.c, fa_store_ranges): within a window every
  * primary sample has one index in [0, count), distinct samples distinct
  * ones, and fa_row_indices gives a row the indices fa_store_index gives its
@@ -241,6 +267,7 @@ static void store_layout(void)
 int main(void)
 {
 	store_layout();
+	parity_positions();
 	quadrant_shares();
 	golden_positions();
 	unique_counts();
