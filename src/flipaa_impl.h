@@ -145,7 +145,29 @@ static inline int fa_pixel_refs(flipaa_primary primary, int i, int j, fa_ref ref
 	refs[3].cls = FA_CLASS_V; refs[3].line = i;     refs[3].pos = j;
 	return 4;
 }
-void fa_sample_position(flipaa_primary primary, const fa_ref *r, double *x, double *y);
+/* A sample's position in the image (pixel centres at integers).  Inline:
+ * the presample pass asks for every primary sample's. */
+static inline void fa_sample_position(flipaa_primary primary, const fa_ref *r, double *x, double *y)
+{
+	const double a = FLIPAA_FLIPQUAD_A;
+	if (primary == FLIPAA_PRIMARY_FLIPTRI) {
+		switch (r->cls) {
+		case FA_CLASS_H: *x = r->pos;                *y = 2.0 * r->line - 0.5; break;
+		case FA_CLASS_V: *x = 2.0 * r->line - 0.5;   *y = r->pos;              break;
+		default:         *x = 2.0 * r->pos + 0.5;    *y = 2.0 * r->line + 0.5; break;
+		}
+		return;
+	}
+	if (r->cls == FA_CLASS_H) {
+		double u = ((r->pos + r->line) & 1) ? 1.0 - a : a;
+		*x = r->pos - 0.5 + u;
+		*y = r->line - 0.5;
+	} else {
+		double v = ((r->pos + r->line) & 1) ? a : 1.0 - a;
+		*x = r->line - 0.5;
+		*y = r->pos - 0.5 + v;
+	}
+}
 /* The store of the pixels of `pix`; with `halo` (FLIPAA_FLAG_HALO) also the
  * H samples one position left and right of each H line's and the V samples
  * one position above and below each V line's, as far as `halo` (the image)

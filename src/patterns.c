@@ -78,28 +78,6 @@ int fa_row_indices(flipaa_primary primary, const fa_store *st, int x0, int j, in
 	return k;
 }
 
-void fa_sample_position(flipaa_primary primary, const fa_ref *r, double *x, double *y)
-{
-	const double a = FLIPAA_FLIPQUAD_A;
-	if (primary == FLIPAA_PRIMARY_FLIPTRI) {
-		switch (r->cls) {
-		case FA_CLASS_H: *x = r->pos;                *y = 2.0 * r->line - 0.5; break;
-		case FA_CLASS_V: *x = 2.0 * r->line - 0.5;   *y = r->pos;              break;
-		default:         *x = 2.0 * r->pos + 0.5;    *y = 2.0 * r->line + 0.5; break;
-		}
-		return;
-	}
-	if (r->cls == FA_CLASS_H) {
-		double u = ((r->pos + r->line) & 1) ? 1.0 - a : a;
-		*x = r->pos - 0.5 + u;
-		*y = r->line - 0.5;
-	} else {
-		double v = ((r->pos + r->line) & 1) ? a : 1.0 - a;
-		*x = r->line - 0.5;
-		*y = r->pos - 0.5 + v;
-	}
-}
-
 void fa_store_ranges(flipaa_primary primary, const flipaa_rect *pix, const flipaa_rect *halo, fa_store *st)
 {
 	int x0 = pix->x0, y0 = pix->y0, x1 = pix->x1, y1 = pix->y1;
