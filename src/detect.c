@@ -76,11 +76,15 @@ void fa_row_gradients(const flipaa_frame *fr, const fa_store *st, int x0, int j,
 			encode_slot(fr, st, rb->idx + (size_t)s * n, n, e, sbad);
 		}
 	}
-	for (p = 0; p < n; p++) {
-		uint8_t bad = 0;
-		for (s = 0; s < k; s++)
-			bad |= rb->sbad[(size_t)s * n + p];
-		rb->bad[p] = bad;
+	if (fa_store_all_finite(st)) {
+		memset(rb->bad, 0, (size_t)n);
+	} else {
+		for (p = 0; p < n; p++) {
+			uint8_t bad = 0;
+			for (s = 0; s < k; s++)
+				bad |= rb->sbad[(size_t)s * n + p];
+			rb->bad[p] = bad;
+		}
 	}
 	rb->prev_st = st;
 	rb->prev_x0 = x0;
