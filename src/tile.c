@@ -286,6 +286,8 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 	/* the rows above and below in the decisions, where they have them */
 	const uint8_t *dup = j > dr->y0 ? drow - dstride : NULL, *ddown = j + 1 < dr->y1 ? drow + dstride : NULL;
 	const int cx = tile->x0 - dr->x0;
+	/* FLIPAA_FLAG_HALO's test of the pixels left alone (below) */
+	const int halo_test = fa_halo_on(&fr->cfg) && !(fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT);
 	uint8_t *counts = sc->counts + (size_t)(j - tile->y0) * tw;
 	fa_resolve_job job;
 	halo_row hr;
@@ -315,7 +317,7 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 			 * than the escalation threshold (a neighbour's edge sample
 			 * sees what its own three do not); not where detection
 			 * compares texture-aware colours, which this would undo */
-			if (!fa_halo_on(&fr->cfg) || (fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT))
+			if (!halo_test)
 				continue;
 			/* a flat pixel among flat neighbours: its halo samples
 			 * have its encoding (FA_DECIDE_FLAT) */
