@@ -353,6 +353,11 @@ flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_
 				/* set for the valid lanes; zeroed so the compiler
 				 * sees every lane set */
 				size_t idx[4] = { 0, 0, 0, 0 };
+				/* the group's first (line, pos), which may lie outside
+				 * the store: the indices of its valid lanes step from it
+				 * (unsigned arithmetic, as fa_store_index's) */
+				const fa_ref r0 = { c, 2 * lg, 2 * pg };
+				const size_t i0 = fa_store_index(st, &r0);
 				float *ta;
 				int l, any = 0;
 				for (l = 0; l < 4; l++) {
@@ -365,7 +370,7 @@ flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_
 					if (r.line < l0 || r.line > l1 || r.pos < p0 || r.pos > p1)
 						continue;
 					p.valid[l] = -1;
-					idx[l] = fa_store_index(st, &r);
+					idx[l] = i0 + (size_t)(l >> 1) * cr->line_step + (size_t)(l & 1) * cr->pos_step;
 					fa_sample_position(fr->cfg.primary, &r, &p.x[l], &p.y[l]);
 					any = 1;
 				}
