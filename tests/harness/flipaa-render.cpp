@@ -37,8 +37,14 @@ const char *kUsage =
 	"methods (rows; default: the anchors and one kernel row)\n"
 	"  --method M       add a row; M is an anchor (noaa, grid10 = 3x3 grid + centre,\n"
 	"                   rooks8 = 8 N-rooks), a preset name (@PRESETS@)\n"
-	"                   or 'kernel' (the --preset plus overrides)\n"
+	"                   'kernel' (the --preset plus overrides) or stock POV-Ray:\n"
+	"                   am1-|am2- then default (+A0.3) | a<T> | uniform (+A0.0),\n"
+	"                   optionally -r<R> (default +R3), e.g. am2-a0.1, am2-uniform-r2\n"
+	"                   (stock.cpp: POV-Ray's rules, no jitter, one block)\n"
 	"  --all            the anchors and the five presets\n"
+	"  --stock          the corpus's seven stock settings (am1-default, am1-a0.1,\n"
+	"                   am1-uniform-r3, am2-default, am2-a0.1, am2-uniform-r2,\n"
+	"                   am2-uniform-r3), compared at --gamma (default 2.5, +AG's)\n"
 	"kernel configuration (overrides apply to every kernel row)\n"
 	"  --preset NAME    base preset of the 'kernel' row (default fast)\n"
 	"  --primary tri|quad  --refine none|rgss4|nrooks16|tree  --escalate none|rgss4|nrooks16\n"
@@ -311,6 +317,10 @@ int main(int argc, char **argv)
 		else if (a == "--no-header") header = false;
 		else if (a == "--check-tiling") check_tiling = true;
 		else if (a == "--show-config") show_config = true;
+		else if (a == "--stock") {
+			for (auto &n : stock_names())
+				methods.push_back(n);
+		}
 		else usage_error("unknown option " + a);
 	}
 	if (field.empty() == scene.empty())
@@ -333,6 +343,12 @@ int main(int argc, char **argv)
 			methods.push_back(n);
 		for (int p = 0; p < FLIPAA_PRESET_COUNT; ++p)
 			methods.push_back(flipaa_preset_name(flipaa_preset(p)));
+	}
+	for (const std::string &m : methods) {
+		StockSetting ss;
+		std::string err;
+		if (parse_stock(m, ss, err) && !err.empty())
+			usage_error(err);
 	}
 	if (methods.empty()) {
 		for (auto &n : anchor_names())
@@ -392,8 +408,13 @@ int main(int argc, char **argv)
 		row.method = m;
 		if (fsrc)
 			fsrc->reset_rounded();
+		StockSetting ss;
+		std::string serr;
 		if (is_anchor(m)) {
 			row.res = render_anchor(*src, m, threads);
+		} else if (parse_stock(m, ss, serr)) {
+			// POV-Ray's default antialias gamma unless --gamma says otherwise
+			row.res = render_stock(*src, ss, ov.gamma ? ov.v.gamma : 2.5);
 		} else {
 			flipaa_preset p = base_preset;
 			if (m != "kernel" && flipaa_preset_from_name(m.c_str(), &p) != FLIPAA_OK)

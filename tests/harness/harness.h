@@ -122,6 +122,21 @@ const std::vector<std::string> &anchor_names();
 bool is_anchor(const std::string &name);
 RenderResult render_anchor(const Source &src, const std::string &anchor, int threads);
 
+// Stock POV-Ray anti-aliasing played on a source (stock.cpp): the seven
+// settings of the corpus by their corpus-report names (stock_names()), and
+// any "am1-|am2-" + "default" (+A0.3) | "a<T>" | "uniform" (+A0.0) +
+// optionally "-r<R>" (default +R3).
+struct StockSetting {
+	int method = 2;         // 1: +AM1, 2: +AM2
+	double threshold = 0.3; // +A, 0..1
+	int depth = 3;          // +R, 1..9
+};
+const std::vector<std::string> &stock_names();
+// false: not a stock name; true with err set: a stock name that is wrong
+bool parse_stock(const std::string &name, StockSetting &s, std::string &err);
+// gamma: the antialias gamma the colours are compared at (POV-Ray's +AG)
+RenderResult render_stock(const Source &src, const StockSetting &s, double gamma);
+
 struct KernelOptions {
 	flipaa_config cfg{};
 	int threads = 1;

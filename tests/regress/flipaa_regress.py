@@ -622,6 +622,13 @@ def fmt(v, spec):
 # anything per render over +AM0's of the same scene: the trace CPU time
 # (ratio) or the rays per pixel.
 
+# stock's seven settings, by their names in results.csv (corpus-report's
+# METHODS give their options); the stock curve of the stock-equivalent
+# speed-up is their upper concave hull.  The playback harness renders the
+# same seven by these names (tests/harness/stock.cpp, flipaa-render --stock).
+STOCK_SETTINGS = ["am1-default", "am1-a0.1", "am1-uniform-r3", "am2-default", "am2-a0.1",
+                  "am2-uniform-r2", "am2-uniform-r3"]
+
 # an exact image (PSNR inf) counts as this many dB, above any 8- or 16-bit
 # error, so the curve stays finite
 EXACT_PSNR = 100.0
