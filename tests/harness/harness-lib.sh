@@ -37,6 +37,18 @@ harness()
 	fi
 }
 
+# expect DESCRIPTION AWK-CONDITION VALUE: prints ok or FAIL; a failure sets
+# fail=1 (the caller starts with fail=0 and exits with it)
+expect()
+{
+	if awk -v v="$3" "BEGIN { exit !($2) }"; then
+		echo "ok   $1 ($3)"
+	else
+		echo "FAIL $1 ($3)"
+		fail=1
+	fi
+}
+
 # kv_get SOURCE METHOD KEY: a value from $work/rows
 kv_get()
 {

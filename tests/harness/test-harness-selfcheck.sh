@@ -15,16 +15,6 @@
 . "${top_srcdir:-${srcdir:-.}}/tests/harness/harness-lib.sh"
 
 fail=0
-expect()
-{
-	# expect DESCRIPTION AWK-CONDITION VALUE
-	if awk -v v="$3" "BEGIN { exit !($2) }"; then
-		echo "ok   $1 ($3)"
-	else
-		echo "FAIL $1 ($3)"
-		fail=1
-	fi
-}
 
 harness --scene flat --size 40x30 --cache "$HARNESS_CACHE" \
 	--method noaa --method grid10 --method rooks8
