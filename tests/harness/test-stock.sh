@@ -8,8 +8,9 @@
 #   pixel, +AM2 +R1/+R2/+R3 the corners and 0/5/21 more per pixel;
 # - adaptive settings trace between the two and gain over no refinement;
 # - bad stock names are refused with the valid range;
-# - playback-speedup finds all seven settings of corpus-report by name and
-#   reads a row as good as noaa as at most stock's left end.
+# - playback-speedup finds all seven settings of corpus-report by name,
+#   reads a row as good as noaa as at most stock's left end, and refuses
+#   input without rows.
 #
 # Copyright (C) 2026 the flipaa authors.
 # SPDX-License-Identifier: AGPL-3.0-or-later
@@ -70,6 +71,14 @@ expect "playback-speedup: fast gets a speed-up" 'v ~ /^[<>]?[0-9]+\.[0-9][0-9]$/
 	"$(awk '$2 == "fast" { print $5 }' "$work/su")"
 expect "playback-speedup: noaa's copy at the left end" 'v ~ /^</' \
 	"$(awk '$2 == "copy" { print $5 }' "$work/su")"
+
+# no rows, or a line that is not one: exit 2 with a message
+for input in "" "not a row"; do
+	printf '%s\n' "$input" | "$top_srcdir/tests/harness/playback-speedup" >/dev/null 2>"$work/err"
+	rc=$?
+	expect "playback-speedup refuses '$input' with 2 and a message" \
+		"v == 2 && $(wc -c <"$work/err") > 0" "$rc"
+done
 
 [ $kernel_failed -eq 0 ] || fail=1
 exit $fail
