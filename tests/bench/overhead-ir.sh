@@ -17,12 +17,15 @@
 # scene, under
 # valgrind --tool=cachegrind --cache-sim=no (instructions executed, "I refs"):
 #     a 1x1 +AM0 render (parsing and start-up, subtracted from both),
+#     a 1x1 +AM4 render (what a frame costs +AM4 whatever its size),
 #     +AM0 at the size (the trace),
 #     +AM4 with the options (default +A0.3) at the same size;
 # printed: +AM0's and +AM4's instructions less the 1x1 render's, libflipaa's
 # instructions in the +AM4 render (per pixel and as a share of the +AM0
-# trace; the goal of issue 13 is 3 % on Checkered_plane), and its five
-# dearest functions.  Scenes: Debian's templates/Basic_Scenes/
+# trace; the goal of issue 13 is 3 % on Checkered_plane), its five dearest
+# functions, and the per-frame cost: +AM4 less +AM0 at 1x1, with the part
+# in libm (the encoding table's powf calls, which the sum of libflipaa's
+# own functions leaves out) and the share with that part added.  Scenes: Debian's templates/Basic_Scenes/
 # Checkered_plane.pov (cheap rays: the kernel's worst share) and, when the
 # wrapper is given, advanced/chess2.pov without focal blur at --chess-size
 # (default 160x120: its rays are dear, and slow under valgrind).
@@ -98,9 +101,10 @@ report() {
 	name=$1 scene=$2 sz=$3
 	shift 3
 	w=${sz%x*} h=${sz#*x}
-	count one "$scene" 1 1 +AM0 "$@" && count am0 "$scene" "$w" "$h" +AM0 "$@" &&
+	count one "$scene" 1 1 +AM0 "$@" && count one4 "$scene" 1 1 +AM4 $options "$@" &&
+		count am0 "$scene" "$w" "$h" +AM0 "$@" &&
 		count am4 "$scene" "$w" "$h" +AM4 $options "$@" || return 0
-	for t in one am0 am4; do
+	for t in one one4 am0 am4; do
 		cg_annotate --threshold=0 "$scratch/$t.cg" >"$scratch/$t.txt" 2>/dev/null || {
 			echo "overhead-ir: cg_annotate failed on the $t render" >&2; return 0; }
 	done
@@ -125,11 +129,14 @@ def load(tag):
     for n, f, fn in rows:
         if fn in lib:
             funcs[fn] = funcs.get(fn, 0) + n
-    return total, funcs
-one, _ = load('one')
-am0, _ = load('am0')
-am4, f4 = load('am4')
-if None in (one, am0, am4):
+    # glibc's libm (its sources are under sysdeps/ieee754)
+    libm = sum(n for n, f, fn in rows if '/sysdeps/ieee754/' in f)
+    return total, funcs, libm
+one, _, m1 = load('one')
+one4, _, m14 = load('one4')
+am0, _, _ = load('am0')
+am4, f4, _ = load('am4')
+if None in (one, one4, am0, am4):
     print('overhead-ir: no PROGRAM TOTALS in the counts')
     sys.exit(0)
 trace0, trace4, kern = am0 - one, am4 - one, sum(f4.values())
@@ -138,6 +145,12 @@ top = ', '.join('%s %.1f M' % (k, v / 1e6) for k, v in sorted(f4.items(), key=la
 print('%-16s %9s %10.2f %10.2f %8.2fx %10.2f %8.0f %7.2f %%' %
       (name, '%dx%d' % (w, h), trace0 / 1e6, trace4 / 1e6, trace4 / trace0, kern / 1e6, kern / px, 100.0 * kern / trace0))
 print('%-16s dearest: %s' % ('', top))
+# what a frame costs whatever its size: the encoding table (its powf calls
+# are libm's, outside the sum above) and the set-up, seen at 1x1
+table_libm = m14 - m1
+print('%-16s per frame at any size (+AM4 less +AM0 at 1x1): %.2f M, %.2f M of it in libm '
+      '(the encoding table); the share with that libm: %.2f %%' %
+      ('', (one4 - one) / 1e6, table_libm / 1e6, 100.0 * (kern + table_libm) / trace0))
 EOF
 }
 
