@@ -10,8 +10,10 @@
 # SCALE*HEIGHT, no anti-aliasing, no jitter, OpenEXR output (linear, half
 # float, unclamped), into OUTDIR/<name>-<WIDTH>x<HEIGHT>-s<SCALE>.exr.
 # POV-Ray runs in a scratch directory so it leaves nothing behind.  SCENE is
-# a path relative to the Debian examples directory without ".pov"; default:
-# the fast ones below.  Environment: POVRAY_STOCK (default /usr/bin/povray),
+# a path relative to the Debian examples directory without ".pov" (name: its
+# last part), or NAME=FILE.pov with FILE an absolute path; default: the fast
+# ones below.  FIELD_POV_OPTIONS adds POV-Ray options (a scene's manifest
+# options, say).  Environment: POVRAY_STOCK (default /usr/bin/povray),
 # POVRAY_EXAMPLES (default /usr/share/povray-3.7/scenes), POVRAY_INCLUDE
 # (default /usr/share/povray-3.7/include), POVRAY_THREADS (default 1).
 # Existing outputs are kept (delete them to re-render).
@@ -45,12 +47,14 @@ trap 'rm -rf "$scratch"' EXIT INT TERM
 dw=$((scale * width))
 dh=$((scale * height))
 for s in "$@"; do
-	pov="$scenes_dir/$s.pov"
+	case "$s" in
+	*=/*) name=${s%%=*} pov=${s#*=} ;;
+	*) name=$(basename "$s") pov="$scenes_dir/$s.pov" ;;
+	esac
 	if [ ! -r "$pov" ]; then
 		echo "make-fields: $pov not found (Debian package povray-examples)" >&2
 		exit 77
 	fi
-	name=$(basename "$s")
 	out="$outdir/$name-${width}x${height}-s$scale.exr"
 	if [ -s "$out" ]; then
 		echo "make-fields: $out exists"
@@ -59,7 +63,7 @@ for s in "$@"; do
 	echo "make-fields: $name at ${dw}x${dh}"
 	if ! (cd "$scratch" && "$povray" +I"$pov" +W$dw +H$dh -A -J +FE +O"$scratch/field.exr" \
 			-D -P -V +WT"$threads" +L"$(dirname "$pov")" +L"$include_dir" \
-			>"$scratch/log" 2>&1); then
+			${FIELD_POV_OPTIONS:-} >"$scratch/log" 2>&1); then
 		tail -20 "$scratch/log" >&2
 		echo "make-fields: POV-Ray failed on $pov" >&2
 		exit 99
