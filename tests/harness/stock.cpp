@@ -6,7 +6,7 @@
 // So that playback can read an +AM4 setting against stock's whole curve
 // (the stock-equivalent speed-up of corpus-report) without POV-Ray, this
 // file renders the seven stock settings of the corpus by the rules of
-// POV-Ray 3.7's tracetask.cpp, written from its description, not its code:
+// POV-Ray 3.7's tracetask.cpp (read there and written anew, not copied):
 //
 //   +AM1 +A<T> +R<R>  every pixel's centre is traced, in raster order; a
 //       pixel whose colour differs from its left or upper neighbour's (as
