@@ -25,10 +25,11 @@
 # trace; the goal of issue 13 is 3 % on Checkered_plane), its five dearest
 # functions, and the per-frame cost: +AM4 less +AM0 at 1x1, with the part
 # in libm (the encoding table's powf calls, which the sum of libflipaa's
-# own functions leaves out) and the share with that part added.  Scenes: Debian's templates/Basic_Scenes/
-# Checkered_plane.pov (cheap rays: the kernel's worst share) and, when the
-# wrapper is given, advanced/chess2.pov without focal blur at --chess-size
-# (default 160x120: its rays are dear, and slow under valgrind).
+# own functions leaves out) and the share with that part added.  Scenes:
+# Debian's templates/Basic_Scenes/Checkered_plane.pov (cheap rays: the
+# kernel's worst share) and, when the wrapper is given, advanced/chess2.pov
+# without focal blur at --chess-size (default 160x120: its rays are dear,
+# and slow under valgrind).
 #
 # Environment: POVRAY_EXAMPLES (default /usr/share/povray-3.7/scenes).
 # A benchmark, not a test: exits 0 with a note when valgrind, the build or

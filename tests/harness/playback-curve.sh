@@ -13,8 +13,9 @@
 # cap 0.3: +A0.3's), and prints playback-speedup's table: the
 # stock-equivalent speed-up in rays per scene, median and worst.  Default
 # 160x120, scale 8 (17 fields: 57 s the first time on a 2-core machine,
-# 10 s once the fields are there).  A screen, not the measure: the corpus report renders in POV-Ray
-# (HACKING, "Against stock's whole curve", on how far the two agree).
+# 10 s once the fields are there).  A screen, not the measure: the corpus
+# report renders in POV-Ray (HACKING, "Against stock's whole curve", on how
+# far the two agree).
 # Exit: 0, or 0 with a note when POV-Ray or the examples are missing.
 set -u
 if [ $# -lt 3 ]; then

@@ -26,8 +26,9 @@
 // What differs from POV-Ray, and why it is small: no jitter (stock's +J
 // moves +AM1's points by up to 1/(2R) px and +AM2's by 1/(2^R + 1) px
 // around their lattice points); one block for the whole frame (POV-Ray
-// traces a one-pixel frame around each of its blocks, ~6 % more rays at
-// 320x240, and does not supersample across block borders); no neighbour
+// traces a one-pixel frame around each of its blocks, 0.05-0.12 rays/px
+// more on the corpus at 320x240, and does not supersample across block
+// borders); no neighbour
 // outside the image (POV-Ray traces a row above and a column left of the
 // image and compares with them).  So these rows cost stock slightly fewer
 // rays than POV-Ray's own statistics say.

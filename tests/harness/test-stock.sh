@@ -2,7 +2,7 @@
 # Checks of the stock rows of the harness (stock.cpp: POV-Ray's +AM1 and
 # +AM2 played on a source) and of playback-speedup, which reads kernel rows
 # against them:
-# - a flat scene: every stock setting exact; +AM2 traces the (W+1)(H+1)
+# - a flat scene: the adaptive settings exact; +AM2 traces the (W+1)(H+1)
 #   corners and nothing else, +AM1 one centre per pixel;
 # - uniform settings (+A0.0) trace their whole pattern: +AM1 +R3 10 rays a
 #   pixel, +AM2 +R1/+R2/+R3 the corners and 0/5/21 more per pixel;
