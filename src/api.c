@@ -39,7 +39,7 @@ const char *flipaa_status_string(flipaa_status status)
 /* Names: the one list of each                                               */
 /* ------------------------------------------------------------------------- */
 static const char *const preset_names[FLIPAA_PRESET_COUNT] = {
-	"paper-tri", "paper-quad", "fast", "high", "tree", "fast-noise", "tree-noise"
+	"paper-tri", "paper-quad", "fast", "high", "tree", "fast-noise", "tree-noise", "corners"
 };
 static const char *const threshold_mode_names[FLIPAA_THRESHOLD_MODE_COUNT] = {
 	"frame", "previous", "fixed"
@@ -150,6 +150,7 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 	case FLIPAA_PRESET_TREE:
 	case FLIPAA_PRESET_FAST_NOISE:
 	case FLIPAA_PRESET_TREE_NOISE:
+	case FLIPAA_PRESET_CORNERS:
 		/* Tuned on dense-field playback of nine Debian example scenes and
 		 * confirmed in POV-Ray on the corpus (README, "How the presets were
 		 * chosen"): decisions per aligned 2x2 block catch what one pixel's
@@ -174,7 +175,8 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 			cfg->refine = FLIPAA_REFINE_TREE;
 			cfg->escalate = FLIPAA_REFINE_NONE;
 			cfg->escalate_scale = 3.0;
-		} else if (preset == FLIPAA_PRESET_FAST || preset == FLIPAA_PRESET_FAST_NOISE) {
+		} else if (preset == FLIPAA_PRESET_FAST || preset == FLIPAA_PRESET_FAST_NOISE ||
+		           preset == FLIPAA_PRESET_CORNERS) {
 			/* fast: only the quadrants that two nearby samples differing
 			 * by over 3 x the threshold run through.  Against whole-pixel
 			 * escalation at 4 x the seven samples' range: +1.1 dB median
@@ -201,6 +203,19 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 		 * HACKING, "The halo") */
 		if (preset == FLIPAA_PRESET_FAST || preset == FLIPAA_PRESET_HIGH)
 			cfg->flags |= FLIPAA_FLAG_HALO;
+		if (preset == FLIPAA_PRESET_CORNERS) {
+			/* corners: fast on stock method 2's base, every pixel corner
+			 * traced once and shared by four pixels (1 ray a pixel, not
+			 * 1.25), compared in all 6 pairs; a refined pixel's four
+			 * corners count as one sample (0.25 each) and escalation
+			 * takes 4 x the threshold.  In playback of 17 corpus fields
+			 * at 160x120 the best of the variants measured (README, "The
+			 * corners preset"); the halo does not apply (FLIPTRI's) */
+			cfg->primary = FLIPAA_PRIMARY_CORNERS;
+			cfg->primary_weight = 0.25;
+			cfg->escalate_scale = 4.0;
+			cfg->flags |= FLIPAA_FLAG_EDGE;
+		}
 		/* the noise test on fast (as measured: without the reconstruction)
 		 * and tree; lost against both presets' curves, so in neither */
 		if (preset == FLIPAA_PRESET_FAST_NOISE || preset == FLIPAA_PRESET_TREE_NOISE)
@@ -221,7 +236,7 @@ flipaa_status flipaa_config_check(const flipaa_config *cfg)
 {
 	if (!cfg)
 		return FLIPAA_ERROR_NULL;
-	if ((unsigned)cfg->primary > FLIPAA_PRIMARY_FLIPQUAD ||
+	if (!fa_primary_known(cfg->primary) ||
 	    (unsigned)cfg->refine > FLIPAA_REFINE_TREE ||
 	    (unsigned)cfg->escalate > FLIPAA_REFINE_NROOKS16 ||
 	    (unsigned)cfg->threshold_mode >= FLIPAA_THRESHOLD_MODE_COUNT ||

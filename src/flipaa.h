@@ -15,13 +15,16 @@
  *   1. Primary pass.  Every pixel is sampled with a sparse primary pattern
  *      whose samples lie on pixel edges and corners and are therefore
  *      shared with neighbouring pixels: FLIPTRI (3 samples per pixel,
- *      1.25 unique rays per pixel) or FLIPQUAD (4 samples, 2.0 rays/pixel).
+ *      1.25 unique rays per pixel), FLIPQUAD (4 samples, 2.0 rays/pixel)
+ *      or CORNERS (the pixel's 4 corners, 1.0 ray/pixel, stock POV-Ray
+ *      method 2's base).
  *      Patterns are mirrored by the pixel's *global* x/y parity, which is
  *      what makes the sharing work.
  *   2. Detection.  For each pixel, the gradients between every pair of its
- *      primary samples (3 for FLIPTRI, 6 for FLIPQUAD) are measured on
- *      display-encoded colour (clamped to [0,1] and raised to 1/gamma) as
- *      POV-Ray measures them: |dr| + |dg| + |db| (+ |dt| with transmit).
+ *      primary samples (3 for FLIPTRI, 6 for FLIPQUAD and CORNERS) are
+ *      measured on display-encoded colour (clamped to [0,1] and raised to
+ *      1/gamma) as POV-Ray measures them: |dr| + |dg| + |db| (+ |dt| with
+ *      transmit).
  *   3. Threshold.  The frame's mean gradient times a scale, clamped to
  *      [floor, cap] (cap wins if floor > cap); a fixed user value; or the
  *      previous frame's mean, clamped the same way.
@@ -210,7 +213,10 @@ const char *flipaa_status_string(flipaa_status status);
 /* ------------------------------------------------------------------------- */
 typedef enum flipaa_primary {
 	FLIPAA_PRIMARY_FLIPTRI  = 0,  /* 3 samples/pixel, 1.25 rays/pixel */
-	FLIPAA_PRIMARY_FLIPQUAD = 1   /* 4 samples/pixel, 2.00 rays/pixel */
+	FLIPAA_PRIMARY_FLIPQUAD = 1,  /* 4 samples/pixel, 2.00 rays/pixel */
+	FLIPAA_PRIMARY_CORNERS  = 2   /* 4 samples/pixel, 1 ray/pixel: the
+	                                 pixel's corners, each shared by four
+	                                 pixels (as stock method 2's) */
 } flipaa_primary;
 
 typedef enum flipaa_refine {
@@ -329,8 +335,9 @@ typedef enum flipaa_isa {
 #define FLIPAA_ISA_COUNT 4
 
 /** Named presets, names "paper-tri", "paper-quad", "fast", "high", "tree",
- *  "fast-noise", "tree-noise" (flipaa_preset_name).  The PAPER_* ones follow the paper as written;
- *  the others are this project's tuned settings (see README). */
+ *  "fast-noise", "tree-noise", "corners" (flipaa_preset_name).  The PAPER_*
+ *  ones follow the paper as written; the others are this project's tuned
+ *  settings (see README). */
 typedef enum flipaa_preset {
 	FLIPAA_PRESET_PAPER_TRI  = 0, /* FLIPTRI + RGSS-4, frame mean x1 */
 	FLIPAA_PRESET_PAPER_QUAD = 1, /* FLIPQUAD + N-rooks-16, frame mean x1 */
@@ -338,9 +345,10 @@ typedef enum flipaa_preset {
 	FLIPAA_PRESET_HIGH       = 3, /* tuned high quality */
 	FLIPAA_PRESET_TREE       = 4, /* fast's detection, hierarchical refinement */
 	FLIPAA_PRESET_FAST_NOISE = 5, /* fast + FLIPAA_FLAG_NOISE */
-	FLIPAA_PRESET_TREE_NOISE = 6  /* tree + FLIPAA_FLAG_NOISE */
+	FLIPAA_PRESET_TREE_NOISE = 6, /* tree + FLIPAA_FLAG_NOISE */
+	FLIPAA_PRESET_CORNERS    = 7  /* fast's refinement on a CORNERS base */
 } flipaa_preset;
-#define FLIPAA_PRESET_COUNT 7
+#define FLIPAA_PRESET_COUNT 8
 
 /** Optional allocator (zstd's customMem idea); NULL alloc = malloc/free.
  *  Tests use it to inject allocation failures. */

@@ -55,7 +55,9 @@ _Static_assert(sizeof(fa_stored) == FLIPAA_SAMPLE_BYTES, "flipaa.h promises this
  *            V: line k = edge col x = 2k,  pos = pixel row j
  *            C: line b, pos a: the centre of the 2x2 block (2a.., 2b..)
  *   FLIPQUAD H: line = edge row y (0..H),   pos = pixel column
- *            V: line = edge col x (0..W),   pos = pixel row                 */
+ *            V: line = edge col x (0..W),   pos = pixel row
+ *   CORNERS  H: line = edge row y (0..H),   pos = edge col x (0..W): the
+ *               corner where they cross (pixel (x, y)'s upper left)        */
 enum { FA_CLASS_H = 0, FA_CLASS_V = 1, FA_CLASS_C = 2, FA_CLASSES = 3 };
 
 typedef struct fa_class_range {
@@ -129,7 +131,8 @@ typedef struct fa_ref {
 /* ---- patterns.c ---------------------------------------------------------- */
 /* The primary samples of pixel (i, j), the pattern's one definition of
  * which samples a pixel has (patterns.c draws them); inline because every
- * stage walks it per pixel.  Returns k, 3 (FLIPTRI) or 4 (FLIPQUAD). */
+ * stage walks it per pixel.  Returns k, 3 (FLIPTRI) or 4 (FLIPQUAD,
+ * CORNERS). */
 static inline int fa_pixel_refs(flipaa_primary primary, int i, int j, fa_ref refs[4])
 {
 	if (primary == FLIPAA_PRIMARY_FLIPTRI) {
@@ -137,6 +140,18 @@ static inline int fa_pixel_refs(flipaa_primary primary, int i, int j, fa_ref ref
 		refs[1].cls = FA_CLASS_V; refs[1].line = (i + 1) >> 1; refs[1].pos = j;
 		refs[2].cls = FA_CLASS_C; refs[2].line = j >> 1;       refs[2].pos = i >> 1;
 		return 3;
+	}
+	if (primary == FLIPAA_PRIMARY_CORNERS) {
+		/* upper left, upper right, lower left, lower right of an
+		 * even/even pixel, mirrored by parity like every pattern: the
+		 * slot that holds a row's lower corners holds the next row's
+		 * upper ones, so a row reads the row before's encodings */
+		const int a = i & 1, b = j & 1;
+		refs[0].cls = FA_CLASS_H; refs[0].line = j + b;     refs[0].pos = i + a;
+		refs[1].cls = FA_CLASS_H; refs[1].line = j + b;     refs[1].pos = i + 1 - a;
+		refs[2].cls = FA_CLASS_H; refs[2].line = j + 1 - b; refs[2].pos = i + a;
+		refs[3].cls = FA_CLASS_H; refs[3].line = j + 1 - b; refs[3].pos = i + 1 - a;
+		return 4;
 	}
 	/* FLIPQUAD: top, right, bottom, left edge */
 	refs[0].cls = FA_CLASS_H; refs[0].line = j;     refs[0].pos = i;
@@ -156,6 +171,11 @@ static inline void fa_sample_position(flipaa_primary primary, const fa_ref *r, d
 		case FA_CLASS_V: *x = 2.0 * r->line - 0.5;   *y = r->pos;              break;
 		default:         *x = 2.0 * r->pos + 0.5;    *y = 2.0 * r->line + 0.5; break;
 		}
+		return;
+	}
+	if (primary == FLIPAA_PRIMARY_CORNERS) {
+		*x = r->pos - 0.5;
+		*y = r->line - 0.5;
 		return;
 	}
 	if (r->cls == FA_CLASS_H) {
@@ -331,10 +351,16 @@ static inline int fa_mul_size(size_t a, size_t b, size_t *out)
 	*out = a * b;
 	return 1;
 }
-/* Pair-wise gradients per pixel: 3 pairs of FLIPTRI's samples, 6 of FLIPQUAD's. */
+/* Pair-wise gradients per pixel: 3 pairs of FLIPTRI's samples, 6 of
+ * FLIPQUAD's or CORNERS'. */
 static inline int fa_primary_pairs(flipaa_primary primary)
 {
 	return primary == FLIPAA_PRIMARY_FLIPTRI ? 3 : 6;
+}
+/* One of the primary patterns. */
+static inline int fa_primary_known(flipaa_primary primary)
+{
+	return (unsigned)primary <= FLIPAA_PRIMARY_CORNERS;
 }
 
 /* ---- trace.c: the display encoding ---------------------------------------- */

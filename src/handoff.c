@@ -22,7 +22,7 @@
  *
  *     flipaa-presample-stats 1
  *     image W H
- *     primary fliptri|flipquad
+ *     primary fliptri|flipquad|corners
  *     transmit 0|1
  *     gamma G            (flipaa_config.gamma, %a)
  *     scale S            (threshold_scale, %a)
@@ -61,7 +61,9 @@ typedef struct fa_stats_file {
 	fa_stats_window *win;
 } fa_stats_file;
 
-static const char *const primary_names[] = { "fliptri", "flipquad" };
+static const char *const primary_names[] = { "fliptri", "flipquad", "corners" };
+#define FA_PRIMARY_NAMES ((int)(sizeof primary_names / sizeof primary_names[0]))
+_Static_assert(FA_PRIMARY_NAMES == FLIPAA_PRIMARY_CORNERS + 1, "a name for every primary pattern");
 
 static flipaa_status say(char *msg, size_t msg_size, flipaa_status st, const char *fmt, ...)
 {
@@ -341,8 +343,8 @@ static flipaa_status read_stats(const char *path, fa_stats_file *f, char *msg, s
 	f->width = (int)a[0];
 	f->height = (int)a[1];
 	if (!next_line(body, len, &pos, &line, &n) || !(v = after_key(line, n, "primary")) ||
-	    (w = name_index(v, (size_t)(line + n - v), primary_names, 2)) < 0)
-		BAD("bad 'primary' line (fliptri or flipquad)");
+	    (w = name_index(v, (size_t)(line + n - v), primary_names, FA_PRIMARY_NAMES)) < 0)
+		BAD("bad 'primary' line (fliptri, flipquad or corners)");
 	f->primary = (flipaa_primary)w;
 	if (!next_line(body, len, &pos, &line, &n) || !(v = after_key(line, n, "transmit")) ||
 	    !parse_int(v, &e, 0, 1, &a[0]) || e != line + n)
@@ -380,7 +382,7 @@ static flipaa_status read_stats(const char *path, fa_stats_file *f, char *msg, s
 		st = say(msg, msg_size, FLIPAA_ERROR_NOMEM, "out of memory");
 		goto out;
 	}
-	pairs = f->primary == FLIPAA_PRIMARY_FLIPTRI ? 3 : 6;
+	pairs = fa_primary_pairs(f->primary);
 	for (w = 0; w < f->nwin; w++) {
 		fa_stats_window *sw = &f->win[w];
 		uint64_t area, maxdiff;
@@ -704,7 +706,7 @@ out:
  *     flipaa-presample-samples 1
  *     image W H
  *     window X0 Y0 X1 Y1
- *     primary fliptri|flipquad
+ *     primary fliptri|flipquad|corners
  *     transmit 0|1
  *     gamma G
  *     tag TEXT

@@ -89,6 +89,10 @@ void fa_store_ranges(flipaa_primary primary, const flipaa_rect *pix, const flipa
 		v->pos0 = y0;             v->npos = y1 - y0;
 		c->line0 = y0 >> 1;       c->nlines = ((y1 - 1) >> 1) - c->line0 + 1;
 		c->pos0 = x0 >> 1;        c->npos = ((x1 - 1) >> 1) - c->pos0 + 1;
+	} else if (primary == FLIPAA_PRIMARY_CORNERS) {
+		h->line0 = y0; h->nlines = y1 - y0 + 1; h->pos0 = x0; h->npos = x1 - x0 + 1;
+		v->line0 = 0;  v->nlines = 0;           v->pos0 = 0;  v->npos = 0;
+		c->line0 = 0;  c->nlines = 0;           c->pos0 = 0;  c->npos = 0;
 	} else {
 		h->line0 = y0; h->nlines = y1 - y0 + 1; h->pos0 = x0; h->npos = x1 - x0;
 		v->line0 = x0; v->nlines = x1 - x0 + 1; v->pos0 = y0; v->npos = y1 - y0;
@@ -283,7 +287,7 @@ int flipaa_primary_points(flipaa_primary primary, int i, int j, double u[4], dou
 {
 	fa_ref refs[4];
 	int n, s;
-	if (primary != FLIPAA_PRIMARY_FLIPTRI && primary != FLIPAA_PRIMARY_FLIPQUAD)
+	if (!fa_primary_known(primary))
 		return 0;
 	if (i < 0 || j < 0 || i >= FLIPAA_MAX_DIM || j >= FLIPAA_MAX_DIM)
 		return 0;
@@ -319,7 +323,7 @@ uint64_t flipaa_unique_primary_samples(flipaa_primary primary, const flipaa_rect
 		return 0;
 	if (window->x0 < 0 || window->y0 < 0 || window->x1 > FLIPAA_MAX_DIM || window->y1 > FLIPAA_MAX_DIM)
 		return 0;
-	if (primary != FLIPAA_PRIMARY_FLIPTRI && primary != FLIPAA_PRIMARY_FLIPQUAD)
+	if (!fa_primary_known(primary))
 		return 0;
 	fa_store_ranges(primary, window, NULL, &st);
 	return st.count;

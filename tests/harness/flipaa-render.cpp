@@ -47,7 +47,7 @@ const char *kUsage =
 	"                   am2-uniform-r3), compared at --gamma (default 2.5, +AG's)\n"
 	"kernel configuration (overrides apply to every kernel row)\n"
 	"  --preset NAME    base preset of the 'kernel' row (default fast)\n"
-	"  --primary tri|quad  --refine none|rgss4|nrooks16|tree  --escalate none|rgss4|nrooks16\n"
+	"  --primary tri|quad|corners  --refine none|rgss4|nrooks16|tree  --escalate none|rgss4|nrooks16\n"
 	"  --depth N        tree refinement: finest cell 1/2^N px (1..4)\n"
 	"  --mode @MODES@ (previous: the frame is played twice, the\n"
 	"                   second one reported)\n"
@@ -276,6 +276,7 @@ int main(int argc, char **argv)
 			ov.primary = true;
 			if (s == "tri" || s == "fliptri") ov.v.primary = FLIPAA_PRIMARY_FLIPTRI;
 			else if (s == "quad" || s == "flipquad") ov.v.primary = FLIPAA_PRIMARY_FLIPQUAD;
+			else if (s == "corners") ov.v.primary = FLIPAA_PRIMARY_CORNERS;
 			else usage_error("bad --primary " + s);
 		} else if (a == "--refine") { ov.refine = true; ov.v.refine = parse_refine(val()); }
 		else if (a == "--escalate") { ov.escalate = true; ov.v.escalate = parse_refine(val()); }

@@ -884,7 +884,7 @@ static void bad_input(void)
 	CHECK_STATUS(flipaa_frame_create(&cfg, 8, 8, &r, &f), FLIPAA_ERROR_RECT);
 #define BAD(field, value, want) do { c = cfg; c.field = value; CHECK_STATUS(flipaa_config_check(&c), want); \
 		CHECK_STATUS(flipaa_frame_create(&c, 8, 8, NULL, &f), want); } while (0)
-	BAD(primary, (flipaa_primary)2, FLIPAA_ERROR_OPTION);
+	BAD(primary, (flipaa_primary)3, FLIPAA_ERROR_OPTION);
 	BAD(refine, (flipaa_refine)4, FLIPAA_ERROR_OPTION);
 	BAD(escalate, FLIPAA_REFINE_RGSS4, FLIPAA_ERROR_OPTION);         /* same as refine */
 	BAD(threshold_mode, (flipaa_threshold_mode)3, FLIPAA_ERROR_OPTION);
@@ -923,6 +923,8 @@ static void bad_input(void)
 	CHECK_STATUS(flipaa_config_check(&c), FLIPAA_ERROR_OPTION);
 	c.escalate = FLIPAA_REFINE_NONE;
 	c.primary = FLIPAA_PRIMARY_FLIPQUAD;
+	CHECK_STATUS(flipaa_config_check(&c), FLIPAA_ERROR_OPTION);
+	c.primary = FLIPAA_PRIMARY_CORNERS;
 	CHECK_STATUS(flipaa_config_check(&c), FLIPAA_ERROR_OPTION);
 	/* calls out of order and bad tiles */
 	CHECK_STATUS(flipaa_frame_create(&cfg, 8, 8, NULL, &f), FLIPAA_OK);
@@ -1140,14 +1142,14 @@ static void counting(void)
 static void names(void)
 {
 	static const char *const presets[] = { "paper-tri", "paper-quad", "fast", "high", "tree",
-	                                       "fast-noise", "tree-noise" };
+	                                       "fast-noise", "tree-noise", "corners" };
 	static const char *const modes[] = { "frame", "previous", "fixed" };
 	static const char *const isas[] = { "auto", "scalar", "sse2", "sse41" };
 	flipaa_preset p;
 	flipaa_threshold_mode m;
 	flipaa_isa a;
 	int v;
-	CHECK(FLIPAA_PRESET_COUNT == 7 && FLIPAA_THRESHOLD_MODE_COUNT == 3 && FLIPAA_ISA_COUNT == 4);
+	CHECK(FLIPAA_PRESET_COUNT == 8 && FLIPAA_THRESHOLD_MODE_COUNT == 3 && FLIPAA_ISA_COUNT == 4);
 	for (v = 0; v < FLIPAA_PRESET_COUNT; v++) {
 		CHECK(flipaa_preset_name((flipaa_preset)v) && strcmp(flipaa_preset_name((flipaa_preset)v), presets[v]) == 0);
 		CHECK_STATUS(flipaa_preset_from_name(presets[v], &p), FLIPAA_OK);

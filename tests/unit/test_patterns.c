@@ -39,6 +39,19 @@ static void golden_positions(void)
 	CHECK(flipaa_primary_points(FLIPAA_PRIMARY_FLIPQUAD, 1, 1, u, v) == 4);
 	CHECK(has_point(4, u, v, 1.0 - a, 1.0) && has_point(4, u, v, 0.0, 1.0 - a) &&
 	      has_point(4, u, v, a, 0.0) && has_point(4, u, v, 1.0, a));
+	/* CORNERS: the four corners at every parity, slot s of an even/even
+	 * pixel mirrored (the slot of a row's lower corners is the next
+	 * row's upper ones: detect.c keeps their encodings) */
+	{
+		static const int ij[4][2] = { { 0, 0 }, { 5, 2 }, { 2, 7 }, { 3, 3 } };
+		int c, s;
+		for (c = 0; c < 4; c++) {
+			const int oi = ij[c][0] & 1, oj = ij[c][1] & 1;
+			CHECK(flipaa_primary_points(FLIPAA_PRIMARY_CORNERS, ij[c][0], ij[c][1], u, v) == 4);
+			for (s = 0; s < 4; s++)
+				CHECK(u[s] == (double)((s & 1) ^ oi) && v[s] == (double)((s >> 1) ^ oj));
+		}
+	}
 	/* RGSS-4, even/even and mirrored */
 	CHECK(flipaa_refine_points(FLIPAA_REFINE_RGSS4, 0, 0, u, v) == 4);
 	CHECK(has_point(4, u, v, 0.375, 0.125) && has_point(4, u, v, 0.875, 0.375) &&
@@ -103,7 +116,7 @@ static uint64_t distinct_positions(flipaa_primary prim, const flipaa_rect *w)
 static void unique_counts(void)
 {
 	int prim, w, h, x0, y0;
-	for (prim = 0; prim < 2; prim++)
+	for (prim = 0; prim <= FLIPAA_PRIMARY_CORNERS; prim++)
 		for (h = 1; h <= 9; h++)
 			for (w = 1; w <= 9; w++)
 				for (y0 = 0; y0 < 2; y0++)
@@ -123,12 +136,16 @@ static void unique_counts(void)
 		flipaa_rect r = { 0, 0, 1024, 768 };
 		uint64_t tri = flipaa_unique_primary_samples(FLIPAA_PRIMARY_FLIPTRI, &r);
 		uint64_t quad = flipaa_unique_primary_samples(FLIPAA_PRIMARY_FLIPQUAD, &r);
+		uint64_t corners = flipaa_unique_primary_samples(FLIPAA_PRIMARY_CORNERS, &r);
 		CHECK(tri == distinct_positions(FLIPAA_PRIMARY_FLIPTRI, &r));
 		CHECK(quad == distinct_positions(FLIPAA_PRIMARY_FLIPQUAD, &r));
+		CHECK(corners == distinct_positions(FLIPAA_PRIMARY_CORNERS, &r));
 		CHECK(tri == 1024ull * 768 * 5 / 4 + 1024 + 768);
 		CHECK(quad == 1024ull * 768 * 2 + 1024 + 768);
-		printf("1024x768: FLIPTRI %llu unique samples (%.4f/px), FLIPQUAD %llu (%.4f/px)\n",
-		       (unsigned long long)tri, tri / (1024.0 * 768), (unsigned long long)quad, quad / (1024.0 * 768));
+		CHECK(corners == 1025ull * 769);
+		printf("1024x768: FLIPTRI %llu unique samples (%.4f/px), FLIPQUAD %llu (%.4f/px), CORNERS %llu (%.4f/px)\n",
+		       (unsigned long long)tri, tri / (1024.0 * 768), (unsigned long long)quad, quad / (1024.0 * 768),
+		       (unsigned long long)corners, corners / (1024.0 * 768));
 	}
 	{
 		/* the interior of a large image: a 2x2 block adds exactly 5 (8) */
@@ -173,7 +190,7 @@ static void parity_positions(void)
 	static const int at[] = { 0, 1, 2, 3, 1022, 1023, 4093, 4094, 65535, 65536, 1048575, 1048576 };
 	const int n = (int)(sizeof at / sizeof at[0]);
 	int prim, a, b, s;
-	for (prim = FLIPAA_PRIMARY_FLIPTRI; prim <= FLIPAA_PRIMARY_FLIPQUAD; prim++)
+	for (prim = FLIPAA_PRIMARY_FLIPTRI; prim <= FLIPAA_PRIMARY_CORNERS; prim++)
 		for (a = 0; a < n; a++)
 			for (b = 0; b < n; b++) {
 				const int i = at[a], j = at[b];
@@ -199,7 +216,7 @@ static void store_layout(void)
 {
 	int prim, w, h, x0, y0, halo;
 	for (halo = 0; halo < 2; halo++)
-	for (prim = 0; prim < 2 - halo; prim++)
+	for (prim = 0; prim <= (halo ? FLIPAA_PRIMARY_FLIPTRI : FLIPAA_PRIMARY_CORNERS); prim++)
 		for (h = 1; h <= 7; h++)
 			for (w = 1; w <= 7; w++)
 				for (y0 = 0; y0 < 2; y0++)
