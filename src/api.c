@@ -39,7 +39,8 @@ const char *flipaa_status_string(flipaa_status status)
 /* Names: the one list of each                                               */
 /* ------------------------------------------------------------------------- */
 static const char *const preset_names[FLIPAA_PRESET_COUNT] = {
-	"paper-tri", "paper-quad", "fast", "high", "tree", "fast-noise", "tree-noise", "corners"
+	"paper-tri", "paper-quad", "fast", "high", "tree", "fast-noise", "tree-noise", "corners",
+	"corners-tree"
 };
 static const char *const threshold_mode_names[FLIPAA_THRESHOLD_MODE_COUNT] = {
 	"frame", "previous", "fixed"
@@ -151,6 +152,7 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 	case FLIPAA_PRESET_FAST_NOISE:
 	case FLIPAA_PRESET_TREE_NOISE:
 	case FLIPAA_PRESET_CORNERS:
+	case FLIPAA_PRESET_CORNERS_TREE:
 		/* Tuned on dense-field playback of nine Debian example scenes and
 		 * confirmed in POV-Ray on the corpus (README, "How the presets were
 		 * chosen"): decisions per aligned 2x2 block catch what one pixel's
@@ -166,7 +168,8 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 		cfg->threshold_floor = 6.0 / 255.0;
 		cfg->primary_weight = 0.5;
 		cfg->flags = FLIPAA_FLAG_BLOCK2X2;
-		if (preset == FLIPAA_PRESET_TREE || preset == FLIPAA_PRESET_TREE_NOISE) {
+		if (preset == FLIPAA_PRESET_TREE || preset == FLIPAA_PRESET_TREE_NOISE ||
+		    preset == FLIPAA_PRESET_CORNERS_TREE) {
 			/* tree: fast's detection, then hierarchical refinement to
 			 * cells of 1/4 px (POV-Ray's +R3, as method 2), dividing the
 			 * cells whose corners differ by over 3 x the threshold; ahead
@@ -216,6 +219,15 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 			cfg->escalate_scale = 4.0;
 			cfg->flags |= FLIPAA_FLAG_EDGE;
 		}
+		if (preset == FLIPAA_PRESET_CORNERS_TREE) {
+			/* corners-tree: tree on the corners base, the primaries
+			 * being the pixel-corner points of its lattice (+AM2's
+			 * scheme with the frame's threshold, corners shared across
+			 * blocks and decisions per 2x2 block); ahead of fast and
+			 * corners where many pixels refine or the samples are noise
+			 * (README, "The corners presets") */
+			cfg->primary = FLIPAA_PRIMARY_CORNERS;
+		}
 		/* the noise test on fast (as measured: without the reconstruction)
 		 * and tree; lost against both presets' curves, so in neither */
 		if (preset == FLIPAA_PRESET_FAST_NOISE || preset == FLIPAA_PRESET_TREE_NOISE)
@@ -249,10 +261,12 @@ flipaa_status flipaa_config_check(const flipaa_config *cfg)
 		return FLIPAA_ERROR_OPTION;
 	if ((cfg->allocator.alloc == NULL) != (cfg->allocator.free == NULL))
 		return FLIPAA_ERROR_OPTION;
-	/* the tree starts from FLIPTRI's half-pixel points and is its own
-	 * escalation; its depth names the finest cell, 1/2^depth px */
+	/* the tree starts from FLIPTRI's half-pixel points or from the
+	 * pixel's corners and is its own escalation; its depth names the
+	 * finest cell, 1/2^depth px */
 	if (cfg->refine == FLIPAA_REFINE_TREE &&
-	    (cfg->primary != FLIPAA_PRIMARY_FLIPTRI || cfg->escalate != FLIPAA_REFINE_NONE ||
+	    ((cfg->primary != FLIPAA_PRIMARY_FLIPTRI && cfg->primary != FLIPAA_PRIMARY_CORNERS) ||
+	     cfg->escalate != FLIPAA_REFINE_NONE ||
 	     cfg->tree_depth < 1 || cfg->tree_depth > FLIPAA_TREE_MAX_DEPTH))
 		return FLIPAA_ERROR_OPTION;
 	if (!(cfg->threshold_scale > 0.0 && cfg->threshold_scale <= 1000.0) ||

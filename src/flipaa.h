@@ -226,8 +226,8 @@ typedef enum flipaa_refine {
 	FLIPAA_REFINE_TREE     = 3    /* hierarchical: the pixel's quadrants on a
 	                                 lattice shared with its neighbours, then
 	                                 sub-cells where their corners still
-	                                 differ, to tree_depth (FLIPTRI only;
-	                                 escalate must be NONE) */
+	                                 differ, to tree_depth (FLIPTRI or
+	                                 CORNERS; escalate must be NONE) */
 } flipaa_refine;
 
 /** Gradients and thresholds are in gradient units: the sum of the encoded
@@ -335,7 +335,8 @@ typedef enum flipaa_isa {
 #define FLIPAA_ISA_COUNT 4
 
 /** Named presets, names "paper-tri", "paper-quad", "fast", "high", "tree",
- *  "fast-noise", "tree-noise", "corners" (flipaa_preset_name).  The PAPER_*
+ *  "fast-noise", "tree-noise", "corners", "corners-tree"
+ *  (flipaa_preset_name).  The PAPER_*
  *  ones follow the paper as written; the others are this project's tuned
  *  settings (see README). */
 typedef enum flipaa_preset {
@@ -346,9 +347,10 @@ typedef enum flipaa_preset {
 	FLIPAA_PRESET_TREE       = 4, /* fast's detection, hierarchical refinement */
 	FLIPAA_PRESET_FAST_NOISE = 5, /* fast + FLIPAA_FLAG_NOISE */
 	FLIPAA_PRESET_TREE_NOISE = 6, /* tree + FLIPAA_FLAG_NOISE */
-	FLIPAA_PRESET_CORNERS    = 7  /* fast's refinement on a CORNERS base */
+	FLIPAA_PRESET_CORNERS    = 7, /* fast's refinement on a CORNERS base */
+	FLIPAA_PRESET_CORNERS_TREE = 8 /* tree's refinement on a CORNERS base */
 } flipaa_preset;
-#define FLIPAA_PRESET_COUNT 8
+#define FLIPAA_PRESET_COUNT 9
 
 /** Optional allocator (zstd's customMem idea); NULL alloc = malloc/free.
  *  Tests use it to inject allocation failures. */

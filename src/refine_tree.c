@@ -7,12 +7,14 @@
  * A refined pixel is divided into quadrants, and a cell whose four corner
  * samples still differ by more than the subdivision threshold into four
  * again, down to cells of 1/2^depth px: the recursion of POV-Ray's method 2,
- * started from FLIPTRI.  Every point is a corner of a dyadic lattice named
+ * started from FLIPTRI or from the pixel's corners (CORNERS, method 2's own
+ * start).  Every point is a corner of a dyadic lattice named
  * by global coordinates (flipaa_impl.h), so a corner or edge point is the
  * same point for both cells, both pixels and both tiles that have it: a tile
  * call traces each point once, and a cell that an edge does not cross costs
- * nothing beyond its corners.  FLIPTRI's three samples are points of the
- * half-pixel level (its edge midpoints and one corner) and are taken from
+ * nothing beyond its corners.  The primary samples are points of the
+ * lattice (FLIPTRI's three: edge midpoints and one corner of the
+ * half-pixel level; CORNERS' four: the pixel's corners) and are taken from
  * the store, not traced again.
  *
  * A pixel's colour is the trapezoid rule over its leaf cells: each leaf
@@ -266,17 +268,18 @@ static flipaa_status refine_tree(const flipaa_frame *fr, const fa_tracer *tr, vo
 	px.npts = 0;
 	b.n = 0;
 
-	/* FLIPTRI's samples: points of the half-pixel level, from the store */
-	st = cache_reserve(cfg, c, 3);
+	/* the primary samples: points of the half-pixel level (FLIPTRI's)
+	 * or the pixel's corners (CORNERS'), from the store */
+	st = cache_reserve(cfg, c, 4);
 	if (st != FLIPAA_OK)
 		return st;
 	{
 		fa_ref refs[4];
-		int k = fa_pixel_refs(FLIPAA_PRIMARY_FLIPTRI, i, j, refs);
+		int k = fa_pixel_refs(cfg->primary, i, j, refs);
 		for (s = 0; s < k; s++) {
 			double x, y;
 			uint64_t key;
-			fa_sample_position(FLIPAA_PRIMARY_FLIPTRI, &refs[s], &x, &y);
+			fa_sample_position(cfg->primary, &refs[s], &x, &y);
 			key = point_key((int)((x + 0.5) * FA_TREE_RES), (int)((y + 0.5) * FA_TREE_RES));
 			if (!cache_find(c, key))
 				cache_insert(c, key)->s = *prim[s];

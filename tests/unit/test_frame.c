@@ -925,7 +925,7 @@ static void bad_input(void)
 	c.primary = FLIPAA_PRIMARY_FLIPQUAD;
 	CHECK_STATUS(flipaa_config_check(&c), FLIPAA_ERROR_OPTION);
 	c.primary = FLIPAA_PRIMARY_CORNERS;
-	CHECK_STATUS(flipaa_config_check(&c), FLIPAA_ERROR_OPTION);
+	CHECK_STATUS(flipaa_config_check(&c), FLIPAA_OK);
 	/* calls out of order and bad tiles */
 	CHECK_STATUS(flipaa_frame_create(&cfg, 8, 8, NULL, &f), FLIPAA_OK);
 	r = (flipaa_rect){ 0, 0, 8, 8 };
@@ -1142,14 +1142,14 @@ static void counting(void)
 static void names(void)
 {
 	static const char *const presets[] = { "paper-tri", "paper-quad", "fast", "high", "tree",
-	                                       "fast-noise", "tree-noise", "corners" };
+	                                       "fast-noise", "tree-noise", "corners", "corners-tree" };
 	static const char *const modes[] = { "frame", "previous", "fixed" };
 	static const char *const isas[] = { "auto", "scalar", "sse2", "sse41" };
 	flipaa_preset p;
 	flipaa_threshold_mode m;
 	flipaa_isa a;
 	int v;
-	CHECK(FLIPAA_PRESET_COUNT == 8 && FLIPAA_THRESHOLD_MODE_COUNT == 3 && FLIPAA_ISA_COUNT == 4);
+	CHECK(FLIPAA_PRESET_COUNT == 9 && FLIPAA_THRESHOLD_MODE_COUNT == 3 && FLIPAA_ISA_COUNT == 4);
 	for (v = 0; v < FLIPAA_PRESET_COUNT; v++) {
 		CHECK(flipaa_preset_name((flipaa_preset)v) && strcmp(flipaa_preset_name((flipaa_preset)v), presets[v]) == 0);
 		CHECK_STATUS(flipaa_preset_from_name(presets[v], &p), FLIPAA_OK);
