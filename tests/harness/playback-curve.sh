@@ -9,7 +9,7 @@
 # Renders an 8x dense field of every corpus scene (povray-scenes/manifest;
 # not the ones tagged slow, flat or alpha) into FIELDDIR with make-fields.sh
 # (stock POV-Ray, once: existing fields are kept), plays stock's seven
-# settings, noaa and the shipped presets fast and high on each (jitter 1,
+# settings, noaa and the presets fast, high and corners on each (jitter 1,
 # cap 0.3: +A0.3's), and prints playback-speedup's table: the
 # stock-equivalent speed-up in rays per scene, median and worst.  Default
 # 160x120, scale 8 (17 fields: 57 s the first time on a 2-core machine,
@@ -41,7 +41,7 @@ grep -v '^#' "$manifest" | while IFS="$tab" read -r name scene opts tags; do
 	FIELD_POV_OPTIONS=$opts $SHELL "$srcdir/tests/harness/make-fields.sh" \
 		"$fielddir" "$scale" "$width" "$height" "$name=$scene" >&2 || exit $?
 	"$bin" --field "$fielddir/$name-${width}x${height}-s$scale.exr" --scale "$scale" \
-		--jitter 1 --thr-cap 0.3 --stock --method noaa --method fast --method high \
+		--jitter 1 --thr-cap 0.3 --stock --method noaa --method fast --method high --method corners \
 		--format kv >>"$rows" || exit 1
 done
 rc=$?
@@ -50,5 +50,5 @@ if [ $rc -eq 77 ]; then
 	exit 0
 fi
 [ $rc -eq 0 ] || exit $rc
-echo "Stock-equivalent speed-up in rays, playback of ${scale}x fields at ${width}x${height} (fast*, high*: jitter 1, cap 0.3)"
+echo "Stock-equivalent speed-up in rays, playback of ${scale}x fields at ${width}x${height} (fast*, high*, corners*: jitter 1, cap 0.3)"
 python3 "$srcdir/tests/harness/playback-speedup" "$rows"
