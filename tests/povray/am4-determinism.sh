@@ -44,6 +44,12 @@ for mode in frame fixed; do
 	am4 tree-$mode-wt1 +APtree +AT$mode +WT1 +BS32 &&
 	am4 tree-$mode-wt4 +APtree +AT$mode +WT4 +BS8 &&
 		same tree-$mode-wt1 tree-$mode-wt4 "tree $mode: +WT1 +BS32 = +WT4 +BS8"
+	# the corners base: every corner shared by four pixels, across blocks
+	for p in corners corners-tree; do
+		am4 $p-$mode-wt1 +AP$p +AT$mode +WT1 +BS32 &&
+		am4 $p-$mode-wt4 +AP$p +AT$mode +WT4 +BS8 &&
+			same $p-$mode-wt1 $p-$mode-wt4 "$p $mode: +WT1 +BS32 = +WT4 +BS8"
+	done
 done
 
 # the kernel must actually have refined something, or the checks above
@@ -83,6 +89,11 @@ am4 trows3 +APtree +ATfixed +SR37 +ER51 +WT1 +BS64 &&
 am4 trows4 +APtree +ATfixed +SR52 +ER$H +WT2 +BS16 &&
 	oiiotool trows1.png trows2.png --add trows3.png --add trows4.png --add -d uint8 -o trows.png &&
 	same tree-fixed-wt1 trows "tree: full render = 4 stitched +SR/+ER strips"
+am4 crows1 +APcorners +ATfixed +SR1 +ER17 +WT2 &&
+am4 crows2 +APcorners +ATfixed +SR18 +ER36 +BS8 +WT4 &&
+am4 crows3 +APcorners +ATfixed +SR37 +ER$H +WT1 +BS64 &&
+	oiiotool crows1.png crows2.png --add crows3.png --add -d uint8 -o crows.png &&
+	same corners-fixed-wt1 crows "corners: full render = 3 stitched +SR/+ER strips"
 # a strip alone must not be the whole image (the stitching must mean something)
 if same_pixels "$full.png" rows2.png; then
 	fail "a partial render equals the full render"
