@@ -211,9 +211,11 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 			 * traced once and shared by four pixels (1 ray a pixel, not
 			 * 1.25), compared in all 6 pairs; a refined pixel's four
 			 * corners count as one sample (0.25 each) and escalation
-			 * takes 4 x the threshold.  In playback of 17 corpus fields
-			 * at 160x120 the best of the variants measured (README, "The
-			 * corners preset"); the halo does not apply (FLIPTRI's) */
+			 * takes 4 x the threshold: the best of the variants played
+			 * on 17 corpus fields at 160x120.  In POV-Ray ahead of fast
+			 * on noise and clean shadow edges, behind it on checkers and
+			 * thin wires (README, "The corners presets").  The halo does
+			 * not apply (it is FLIPTRI's) */
 			cfg->primary = FLIPAA_PRIMARY_CORNERS;
 			cfg->primary_weight = 0.25;
 			cfg->escalate_scale = 4.0;

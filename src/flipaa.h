@@ -336,9 +336,8 @@ typedef enum flipaa_isa {
 
 /** Named presets, names "paper-tri", "paper-quad", "fast", "high", "tree",
  *  "fast-noise", "tree-noise", "corners", "corners-tree"
- *  (flipaa_preset_name).  The PAPER_*
- *  ones follow the paper as written; the others are this project's tuned
- *  settings (see README). */
+ *  (flipaa_preset_name).  The PAPER_* ones follow the paper as written;
+ *  the others are this project's tuned settings (see README). */
 typedef enum flipaa_preset {
 	FLIPAA_PRESET_PAPER_TRI  = 0, /* FLIPTRI + RGSS-4, frame mean x1 */
 	FLIPAA_PRESET_PAPER_QUAD = 1, /* FLIPQUAD + N-rooks-16, frame mean x1 */
