@@ -210,8 +210,10 @@ _AM4_PIXELS_RE = re.compile(r"^AA Pixels:\s+(\d+)\s+Refined:\s+(\d+) \(([\d.]+)%
                             r"\s+Escalated:\s+(\d+) \(([\d.]+)%\)", re.M)
 _AM4_RAYS_RE = re.compile(r"^Primary:\s+(\d+)\s+Extra:\s+(\d+)\s*$", re.M)
 _AM4_PERPIXEL_RE = re.compile(r"^Rays/Pxl:\s+([\d.]+) \(primary ([\d.]+), extra ([\d.]+)\)", re.M)
-# valgrind --tool=cachegrind's summary
-_IREFS_RE = re.compile(r"^==\d+== I\s+refs:\s+([\d,]+)", re.M)
+# valgrind --tool=cachegrind's summaries, one per process it followed; the
+# first line valgrind writes names the process it started
+_VALGRIND_PID_RE = re.compile(r"^==(\d+)== ", re.M)
+_IREFS_RE = re.compile(r"^==(\d+)== I\s+refs:\s+([\d,]+)", re.M)
 
 
 def parse_stats(text):
@@ -248,9 +250,13 @@ def parse_stats(text):
         st["am4_rays_per_pixel"] = float(m.group(1))
         st["am4_primary_per_pixel"] = float(m.group(2))
         st["am4_extra_per_pixel"] = float(m.group(3))
-    m = _IREFS_RE.search(text)
-    if m:
-        st["irefs"] = int(m.group(1).replace(",", ""))
+    # the started process's count: a wrapper script (build/povray/bin/povray)
+    # execs POV-Ray in its own process, and its helpers (dirname, a
+    # subshell) have summaries of their own
+    first = _VALGRIND_PID_RE.search(text)
+    for m in _IREFS_RE.finditer(text):
+        if first and m.group(1) == first.group(1):
+            st["irefs"] = int(m.group(2).replace(",", ""))
     for m in _TIME_RE.finditer(text):
         st["times"][m.group(1).strip()] = {"wall": float(m.group(5)),
                                            "threads": int(m.group(6)),
@@ -308,7 +314,10 @@ def run_povray(povray, scene, args, width, height, out, threads=2, depth=8, time
     return st
 
 
-CACHEGRIND = ["valgrind", "--tool=cachegrind", "--cache-sim=no", "--cachegrind-out-file=/dev/null"]
+# --trace-children: POV-Ray may be started by a wrapper script, which execs
+# it; without the option valgrind counts the shell alone
+CACHEGRIND = ["valgrind", "--tool=cachegrind", "--cache-sim=no", "--cachegrind-out-file=/dev/null",
+              "--trace-children=yes"]
 
 
 def count_instructions(povray, scene, args, width, height, out):
@@ -323,6 +332,12 @@ def count_instructions(povray, scene, args, width, height, out):
     os.remove(out + ".1x1.png")
     if full.get("irefs") is None or tiny.get("irefs") is None:
         raise RenderError("no 'I refs' line in valgrind's output: %s" % " ".join(full["cmd"]))
+    if full["irefs"] <= tiny["irefs"]:
+        # the cost's logarithm is taken: a count that is not POV-Ray's
+        # (valgrind not following it) must not pass as one
+        raise RenderError("%d instructions at %dx%d, not more than the 1x1 render's %d: "
+                          "valgrind did not count POV-Ray: %s"
+                          % (full["irefs"], width, height, tiny["irefs"], " ".join(full["cmd"])))
     return full["irefs"] - tiny["irefs"]
 
 
