@@ -194,11 +194,13 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 			cfg->escalate_scale = 2.0;
 			cfg->threshold_floor = 3.0 / 255.0;
 		}
-		/* fast and high: escalated pixels whose samples fit one straight
-		 * edge are resolved from its coverage; in POV-Ray at 320x240 +0.00
-		 * to +0.80 dB per scene at the same rays, median speed-up in rays
-		 * 1.25 -> 1.29 (fast) (HACKING, "Noise and edges") */
-		if (preset == FLIPAA_PRESET_FAST || preset == FLIPAA_PRESET_HIGH)
+		/* fast, high and corners: escalated pixels whose samples fit one
+		 * straight edge are resolved from its coverage; in POV-Ray at
+		 * 320x240 +0.00 to +0.80 dB per scene at the same rays, median
+		 * speed-up in rays 1.25 -> 1.29 (fast) (HACKING, "Noise and
+		 * edges") */
+		if (preset == FLIPAA_PRESET_FAST || preset == FLIPAA_PRESET_HIGH ||
+		    preset == FLIPAA_PRESET_CORNERS)
 			cfg->flags |= FLIPAA_FLAG_EDGE;
 		/* fast and high: escalation also where a neighbour's primary
 		 * sample half a pixel outside differs (the slivers of dots, lights
@@ -206,29 +208,23 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 		 * HACKING, "The halo") */
 		if (preset == FLIPAA_PRESET_FAST || preset == FLIPAA_PRESET_HIGH)
 			cfg->flags |= FLIPAA_FLAG_HALO;
-		if (preset == FLIPAA_PRESET_CORNERS) {
-			/* corners: fast on stock method 2's base, every pixel corner
-			 * traced once and shared by four pixels (1 ray a pixel, not
-			 * 1.25), compared in all 6 pairs; a refined pixel's four
-			 * corners count as one sample (0.25 each) and escalation
-			 * takes 4 x the threshold: the best of the variants played
-			 * on 17 corpus fields at 160x120.  In POV-Ray ahead of fast
-			 * on noise and clean shadow edges, behind it on checkers and
-			 * thin wires (README, "The corners presets").  The halo does
-			 * not apply (it is FLIPTRI's) */
+		/* corners and corners-tree: stock method 2's base, every pixel
+		 * corner traced once and shared by four pixels (1 ray a pixel,
+		 * not 1.25), compared in all 6 pairs; corners-tree runs the tree
+		 * from it (+AM2's scheme with the frame's threshold, corners
+		 * shared across blocks, decisions per 2x2 block).  Ahead of fast
+		 * on noise and clean shadow edges (corners) and where most pixels
+		 * refine (corners-tree), behind it on checkers and thin wires
+		 * (README, "The corners presets") */
+		if (preset == FLIPAA_PRESET_CORNERS || preset == FLIPAA_PRESET_CORNERS_TREE)
 			cfg->primary = FLIPAA_PRIMARY_CORNERS;
+		if (preset == FLIPAA_PRESET_CORNERS) {
+			/* a refined pixel's four corners count as one sample (0.25
+			 * each) and escalation takes 4 x the threshold: the best of
+			 * the variants played on 17 corpus fields at 160x120.  The
+			 * halo does not apply (it is FLIPTRI's) */
 			cfg->primary_weight = 0.25;
 			cfg->escalate_scale = 4.0;
-			cfg->flags |= FLIPAA_FLAG_EDGE;
-		}
-		if (preset == FLIPAA_PRESET_CORNERS_TREE) {
-			/* corners-tree: tree on the corners base, the primaries
-			 * being the pixel-corner points of its lattice (+AM2's
-			 * scheme with the frame's threshold, corners shared across
-			 * blocks and decisions per 2x2 block); ahead of fast and
-			 * corners where many pixels refine or the samples are noise
-			 * (README, "The corners presets") */
-			cfg->primary = FLIPAA_PRIMARY_CORNERS;
 		}
 		/* the noise test on fast (as measured: without the reconstruction)
 		 * and tree; lost against both presets' curves, so in neither */

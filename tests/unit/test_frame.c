@@ -884,7 +884,7 @@ static void bad_input(void)
 	CHECK_STATUS(flipaa_frame_create(&cfg, 8, 8, &r, &f), FLIPAA_ERROR_RECT);
 #define BAD(field, value, want) do { c = cfg; c.field = value; CHECK_STATUS(flipaa_config_check(&c), want); \
 		CHECK_STATUS(flipaa_frame_create(&c, 8, 8, NULL, &f), want); } while (0)
-	BAD(primary, (flipaa_primary)3, FLIPAA_ERROR_OPTION);
+	BAD(primary, (flipaa_primary)(FLIPAA_PRIMARY_CORNERS + 1), FLIPAA_ERROR_OPTION);
 	BAD(refine, (flipaa_refine)4, FLIPAA_ERROR_OPTION);
 	BAD(escalate, FLIPAA_REFINE_RGSS4, FLIPAA_ERROR_OPTION);         /* same as refine */
 	BAD(threshold_mode, (flipaa_threshold_mode)3, FLIPAA_ERROR_OPTION);
