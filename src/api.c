@@ -40,7 +40,7 @@ const char *flipaa_status_string(flipaa_status status)
 /* ------------------------------------------------------------------------- */
 static const char *const preset_names[FLIPAA_PRESET_COUNT] = {
 	"paper-tri", "paper-quad", "fast", "high", "tree", "fast-noise", "tree-noise", "corners",
-	"corners-tree"
+	"corners-tree", "hybrid"
 };
 static const char *const threshold_mode_names[FLIPAA_THRESHOLD_MODE_COUNT] = {
 	"frame", "previous", "fixed"
@@ -153,6 +153,7 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 	case FLIPAA_PRESET_TREE_NOISE:
 	case FLIPAA_PRESET_CORNERS:
 	case FLIPAA_PRESET_CORNERS_TREE:
+	case FLIPAA_PRESET_HYBRID:
 		/* Tuned on dense-field playback of nine Debian example scenes and
 		 * confirmed in POV-Ray on the corpus (README, "How the presets were
 		 * chosen"): decisions per aligned 2x2 block catch what one pixel's
@@ -179,7 +180,7 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 			cfg->escalate = FLIPAA_REFINE_NONE;
 			cfg->escalate_scale = 3.0;
 		} else if (preset == FLIPAA_PRESET_FAST || preset == FLIPAA_PRESET_FAST_NOISE ||
-		           preset == FLIPAA_PRESET_CORNERS) {
+		           preset == FLIPAA_PRESET_CORNERS || preset == FLIPAA_PRESET_HYBRID) {
 			/* fast: only the quadrants that two nearby samples differing
 			 * by over 3 x the threshold run through.  Against whole-pixel
 			 * escalation at 4 x the seven samples' range: +1.1 dB median
@@ -200,13 +201,14 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 		 * speed-up in rays 1.25 -> 1.29 (fast) (HACKING, "Noise and
 		 * edges") */
 		if (preset == FLIPAA_PRESET_FAST || preset == FLIPAA_PRESET_HIGH ||
-		    preset == FLIPAA_PRESET_CORNERS)
+		    preset == FLIPAA_PRESET_CORNERS || preset == FLIPAA_PRESET_HYBRID)
 			cfg->flags |= FLIPAA_FLAG_EDGE;
 		/* fast and high: escalation also where a neighbour's primary
 		 * sample half a pixel outside differs (the slivers of dots, lights
 		 * and shadow edges that a refined pixel's own seven samples miss;
 		 * HACKING, "The halo") */
-		if (preset == FLIPAA_PRESET_FAST || preset == FLIPAA_PRESET_HIGH)
+		if (preset == FLIPAA_PRESET_FAST || preset == FLIPAA_PRESET_HIGH ||
+		    preset == FLIPAA_PRESET_HYBRID)
 			cfg->flags |= FLIPAA_FLAG_HALO;
 		/* corners and corners-tree: stock method 2's base, every pixel
 		 * corner traced once and shared by four pixels (1 ray a pixel,
@@ -230,6 +232,15 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 		 * and tree; lost against both presets' curves, so in neither */
 		if (preset == FLIPAA_PRESET_FAST_NOISE || preset == FLIPAA_PRESET_TREE_NOISE)
 			cfg->flags |= FLIPAA_FLAG_NOISE;
+		/* hybrid: fast, with the tree (at +R3, cells of 1/4 px) for the
+		 * refined pixels whose primaries and halo look like noise:
+		 * texture, grain and shading, which the tree's lattice, shared
+		 * with the neighbours, integrates for fewer rays; edges keep
+		 * fast's stratified samples, halo and edge coverage.  In POV-Ray
+		 * it lifts chess2, wineglass and isocacti and loses on
+		 * granite_bumps (README, "The hybrid preset") */
+		if (preset == FLIPAA_PRESET_HYBRID)
+			cfg->flags |= FLIPAA_FLAG_NOISE_TREE;
 		break;
 	}
 	return FLIPAA_OK;
@@ -237,9 +248,11 @@ flipaa_status flipaa_config_preset(flipaa_config *cfg, flipaa_preset preset)
 
 /* every flag a bit of its own (their sum is their OR), and all valid */
 _Static_assert(FLIPAA_FLAG_BLOCK2X2 + FLIPAA_FLAG_QUADRANTS + FLIPAA_FLAG_NOISE + FLIPAA_FLAG_EDGE +
-               FLIPAA_FLAG_OBJECT_EDGES + FLIPAA_FLAG_TEXTURE_GRADIENT + FLIPAA_FLAG_HALO == FLIPAA_FLAGS_ALL &&
+               FLIPAA_FLAG_OBJECT_EDGES + FLIPAA_FLAG_TEXTURE_GRADIENT + FLIPAA_FLAG_HALO +
+               FLIPAA_FLAG_NOISE_TREE == FLIPAA_FLAGS_ALL &&
                (FLIPAA_FLAG_BLOCK2X2 | FLIPAA_FLAG_QUADRANTS | FLIPAA_FLAG_NOISE | FLIPAA_FLAG_EDGE |
-                FLIPAA_FLAG_OBJECT_EDGES | FLIPAA_FLAG_TEXTURE_GRADIENT | FLIPAA_FLAG_HALO) == FLIPAA_FLAGS_ALL,
+                FLIPAA_FLAG_OBJECT_EDGES | FLIPAA_FLAG_TEXTURE_GRADIENT | FLIPAA_FLAG_HALO |
+                FLIPAA_FLAG_NOISE_TREE) == FLIPAA_FLAGS_ALL,
                "two FLIPAA_FLAG_* share a bit, or FLIPAA_FLAGS_ALL misses one");
 
 flipaa_status flipaa_config_check(const flipaa_config *cfg)
@@ -266,6 +279,9 @@ flipaa_status flipaa_config_check(const flipaa_config *cfg)
 	    ((cfg->primary != FLIPAA_PRIMARY_FLIPTRI && cfg->primary != FLIPAA_PRIMARY_CORNERS) ||
 	     cfg->escalate != FLIPAA_REFINE_NONE ||
 	     cfg->tree_depth < 1 || cfg->tree_depth > FLIPAA_TREE_MAX_DEPTH))
+		return FLIPAA_ERROR_OPTION;
+	/* where the hybrid applies, its tree needs a depth */
+	if (fa_noise_tree_on(cfg) && (cfg->tree_depth < 1 || cfg->tree_depth > FLIPAA_TREE_MAX_DEPTH))
 		return FLIPAA_ERROR_OPTION;
 	if (!(cfg->threshold_scale > 0.0 && cfg->threshold_scale <= 1000.0) ||
 	    !(cfg->escalate_scale > 0.0 && cfg->escalate_scale <= 1000.0) ||

@@ -321,8 +321,21 @@ typedef enum flipaa_threshold_mode {
                                       effect without such an escalation
                                       (FLIPQUAD, the tree, none); on in
                                       fast and high */
+#define FLIPAA_FLAG_NOISE_TREE 0x100u /* FLIPTRI with RGSS-4 and quadrant
+                                      escalation (FLIPAA_FLAG_QUADRANTS) and
+                                      FLIPAA_FLAG_HALO: a refined pixel whose
+                                      three primary samples and halo look
+                                      like noise (the test of
+                                      FLIPAA_FLAG_NOISE: no two levels, as in
+                                      texture, grain and shading) is refined
+                                      by the tree (FLIPAA_REFINE_TREE to
+                                      tree_depth, its lattice shared with the
+                                      neighbours) instead; the others as
+                                      without the flag.  No effect without
+                                      that refinement and the halo; on in
+                                      preset hybrid */
 #define FLIPAA_FLAGS_SIGNALS  (FLIPAA_FLAG_OBJECT_EDGES | FLIPAA_FLAG_TEXTURE_GRADIENT)
-#define FLIPAA_FLAGS_ALL      0xfdu
+#define FLIPAA_FLAGS_ALL      0x1fdu
 
 /** Instruction sets of the kernels; names "auto", "scalar", "sse2",
  *  "sse41" (flipaa_isa_name). */
@@ -335,7 +348,7 @@ typedef enum flipaa_isa {
 #define FLIPAA_ISA_COUNT 4
 
 /** Named presets, names "paper-tri", "paper-quad", "fast", "high", "tree",
- *  "fast-noise", "tree-noise", "corners", "corners-tree"
+ *  "fast-noise", "tree-noise", "corners", "corners-tree", "hybrid"
  *  (flipaa_preset_name).  The PAPER_* ones follow the paper as written;
  *  the others are this project's tuned settings (see README). */
 typedef enum flipaa_preset {
@@ -347,9 +360,10 @@ typedef enum flipaa_preset {
 	FLIPAA_PRESET_FAST_NOISE = 5, /* fast + FLIPAA_FLAG_NOISE */
 	FLIPAA_PRESET_TREE_NOISE = 6, /* tree + FLIPAA_FLAG_NOISE */
 	FLIPAA_PRESET_CORNERS    = 7, /* fast's refinement on a CORNERS base */
-	FLIPAA_PRESET_CORNERS_TREE = 8 /* tree's refinement on a CORNERS base */
+	FLIPAA_PRESET_CORNERS_TREE = 8, /* tree's refinement on a CORNERS base */
+	FLIPAA_PRESET_HYBRID     = 9  /* fast + FLIPAA_FLAG_NOISE_TREE */
 } flipaa_preset;
-#define FLIPAA_PRESET_COUNT 9
+#define FLIPAA_PRESET_COUNT 10
 
 /** Optional allocator (zstd's customMem idea); NULL alloc = malloc/free.
  *  Tests use it to inject allocation failures. */

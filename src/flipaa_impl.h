@@ -332,6 +332,16 @@ static inline int fa_halo_on(const flipaa_config *cfg)
 	       cfg->escalate != FLIPAA_REFINE_NONE;
 }
 
+/* FLIPAA_FLAG_NOISE_TREE where it applies: fast's refinement (RGSS-4 with
+ * quadrant escalation on FLIPTRI) with the halo, whose four samples the
+ * noise test needs beside the three primaries (three alone always show two
+ * levels); elsewhere the flag changes nothing. */
+static inline int fa_noise_tree_on(const flipaa_config *cfg)
+{
+	return (cfg->flags & FLIPAA_FLAG_NOISE_TREE) && fa_halo_on(cfg) && cfg->refine == FLIPAA_REFINE_RGSS4 &&
+	       (cfg->flags & FLIPAA_FLAG_QUADRANTS);
+}
+
 /* ---- small helpers shared by the files ---------------------------------- */
 static inline int fa_imin(int a, int b) { return a < b ? a : b; }
 static inline int fa_imax(int a, int b) { return a > b ? a : b; }

@@ -24,6 +24,8 @@
  *              quadrants that a differing pair of nearby samples crosses;
  *              a stratified box filter (each quadrant's mean weighs the
  *              same).
+ * A third, hybrid (FLIPAA_FLAG_NOISE_TREE), chooses per pixel between
+ * quadrants and the tree.
  */
 #include "flipaa_impl.h"
 
@@ -554,12 +556,58 @@ static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *t
 static const fa_refiner refiner_whole = { "whole", refine_whole, NULL, NULL };
 static const fa_refiner refiner_quadrants = { "quadrants", refine_quadrants, NULL, NULL };
 
+/* ------------------------------------------------------------------------- */
+/* hybrid (FLIPAA_FLAG_NOISE_TREE): the tree for noise-like pixels           */
+/* ------------------------------------------------------------------------- */
+/* A pixel's three primaries and its halo (the neighbours' samples half a
+ * pixel outside) are 7 samples around it; where they do not show two levels
+ * (noise.c), the pixel holds texture, grain or shading rather than an edge,
+ * and the tree's lattice, whose corner and edge points the neighbouring
+ * tree pixels share, integrates it for fewer rays than RGSS and N-rooks
+ * (chess2's wood and marble, wineglass's refractions; HACKING, "The hybrid
+ * preset").  The test reads only the pixel's own primaries and halo, so the
+ * choice, like both strategies, does not depend on the tiling. */
+static int noise_like_neighbourhood(const fa_pixel *px)
+{
+	const fa_sample *all[4 + 4];
+	int n = 0, s;
+	for (s = 0; s < px->k; s++)
+		all[n++] = px->prim[s];
+	for (s = 0; s < 4; s++)
+		if (px->halo_ok[s])
+			all[n++] = &px->halo[s];
+	return fa_noise_like(all, n);
+}
+
+static flipaa_status refine_hybrid(const flipaa_frame *fr, const fa_tracer *tr, void *call,
+                                   const fa_pixel *px, fa_refined *out)
+{
+	if (noise_like_neighbourhood(px))
+		return fa_refiner_tree.refine(fr, tr, call, px, out);
+	return refine_quadrants(fr, tr, NULL, px, out);
+}
+
+/* the tree's per-call state (the points the call traced) serves both */
+static flipaa_status hybrid_begin(const flipaa_frame *fr, void **call)
+{
+	return fa_refiner_tree.begin(fr, call);
+}
+
+static void hybrid_end(const flipaa_frame *fr, void *call)
+{
+	fa_refiner_tree.end(fr, call);
+}
+
+static const fa_refiner refiner_hybrid = { "hybrid", refine_hybrid, hybrid_begin, hybrid_end };
+
 const fa_refiner *fa_select_refiner(const flipaa_config *cfg)
 {
 	if (cfg->refine == FLIPAA_REFINE_NONE)
 		return NULL;
 	if (cfg->refine == FLIPAA_REFINE_TREE)
 		return &fa_refiner_tree;
+	if (fa_noise_tree_on(cfg))
+		return &refiner_hybrid;
 	if (cfg->flags & FLIPAA_FLAG_QUADRANTS)
 		return &refiner_quadrants;
 	return &refiner_whole;

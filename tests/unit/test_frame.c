@@ -645,6 +645,99 @@ static void tree(void)
 		CHECK(img[i * 5] == 0.5f);
 }
 
+/* ---- hybrid (FLIPAA_FLAG_NOISE_TREE): the tree for noise-like pixels ---- */
+/* Left of x = 9.5 every ray gets a grey of its own (a hash of its
+ * position: noise); right of it black, white from x = 16.3 (one clean
+ * edge).  Every pixel refines at a fixed threshold of 0.05.  Each pixel is
+ * exactly fast's or the tree's; at the edge fast's, in the noise mostly the
+ * tree's (seven uniform greys show no two levels unless fewer than two lie
+ * in the middle half of their range, which happens to some). */
+static float noise_and_edge(const void *user, double x, double y)
+{
+	uint64_t h;
+	(void)user;
+	if (x >= 9.5)
+		return x > 16.3 ? 1.0f : 0.0f;
+	h = (uint64_t)(llround(x * 1024.0) + 4096) * 0x9E3779B97F4A7C15ull ^
+	    (uint64_t)(llround(y * 1024.0) + 4096) * 0xC2B2AE3D27D4EB4Full;
+	h ^= h >> 29;
+	h *= 0xBF58476D1CE4E5B9ull;
+	h ^= h >> 32;
+	return (float)(h >> 40) / 16777216.0f;
+}
+
+static int noise_and_edge_scene(const flipaa_trace_args *a)
+{
+	return tu_trace_grey(a, noise_and_edge);
+}
+
+static void hybrid(void)
+{
+	enum { W = 24, H = 8 };
+	static const flipaa_preset presets[3] = { FLIPAA_PRESET_HYBRID, FLIPAA_PRESET_FAST, FLIPAA_PRESET_TREE };
+	float img[3][W * H * 5];
+	uint8_t counts[3][W * H];
+	flipaa_stats st[3];
+	int p, i, j, tree_pixels = 0, fast_pixels = 0;
+	for (p = 0; p < 3; p++) {
+		flipaa_config cfg;
+		flipaa_config_preset(&cfg, presets[p]);
+		cfg.gamma = 1.0;
+		cfg.threshold_mode = FLIPAA_THRESHOLD_FIXED;
+		cfg.threshold_fixed = 0.05;
+		memset(&st[p], 0, sizeof st[p]);
+		CHECK_STATUS(tu_render(&cfg, W, H, NULL, 8, 4, noise_and_edge_scene, NULL, img[p], counts[p], &st[p], NULL),
+		             FLIPAA_OK);
+	}
+	for (j = 0; j < H; j++)
+		for (i = 0; i < W; i++) {
+			const size_t q = (size_t)j * W + i;
+			const int as_fast = img[0][q * 5] == img[1][q * 5] && counts[0][q] == counts[1][q];
+			const int as_tree = img[0][q * 5] == img[2][q * 5] && counts[0][q] == counts[2][q];
+			/* deep in the noise the tree's, at the edge fast's (the two
+			 * differ there: the tree counts every lattice point) */
+			if (i <= 6) {
+				CHECK(as_tree || as_fast);
+				tree_pixels += as_tree && !as_fast;
+			} else if (i >= 13 && i <= 19) {
+				CHECK(as_fast);
+				fast_pixels += as_fast && !as_tree;
+			}
+		}
+	CHECK(tree_pixels > 7 * H / 2);
+	CHECK(fast_pixels > 0);
+	/* the tree's rays are escalation rays past its first level; the hybrid
+	 * traces fewer than fast over the noise */
+	CHECK(st[0].refine_rays + st[0].escalate_rays < st[1].refine_rays + st[1].escalate_rays);
+	/* its tree needs a depth; without the halo (three samples always show
+	 * two levels) or fast's quadrants the flag changes nothing */
+	{
+		flipaa_config c;
+		float other[W * H * 5];
+		uint8_t other_counts[W * H];
+		flipaa_config_preset(&c, FLIPAA_PRESET_HYBRID);
+		c.tree_depth = 0;
+		CHECK_STATUS(flipaa_config_check(&c), FLIPAA_ERROR_OPTION);
+		c.flags &= ~FLIPAA_FLAG_QUADRANTS;
+		CHECK_STATUS(flipaa_config_check(&c), FLIPAA_OK);
+		flipaa_config_preset(&c, FLIPAA_PRESET_HYBRID);
+		c.gamma = 1.0;
+		c.threshold_mode = FLIPAA_THRESHOLD_FIXED;
+		c.threshold_fixed = 0.05;
+		c.flags &= ~FLIPAA_FLAG_HALO;
+		CHECK_STATUS(tu_render(&c, W, H, NULL, 8, 4, noise_and_edge_scene, NULL, other, other_counts, NULL, NULL),
+		             FLIPAA_OK);
+		flipaa_config_preset(&c, FLIPAA_PRESET_FAST);
+		c.gamma = 1.0;
+		c.threshold_mode = FLIPAA_THRESHOLD_FIXED;
+		c.threshold_fixed = 0.05;
+		c.flags &= ~FLIPAA_FLAG_HALO;
+		CHECK_STATUS(tu_render(&c, W, H, NULL, 8, 4, noise_and_edge_scene, NULL, img[1], counts[1], NULL, NULL),
+		             FLIPAA_OK);
+		CHECK(memcmp(other, img[1], sizeof other) == 0 && memcmp(other_counts, counts[1], sizeof other_counts) == 0);
+	}
+}
+
 /* ---- 2x2 blocks cut by a window ------------------------------------------- */
 /* Bright above y = 2.6: of the rows from 3 on, only row 3 (odd: its corner
  * sample at y = 2.5 on top, its edge samples at 3 and 3.5) sees a difference */
@@ -868,7 +961,7 @@ static void bad_input(void)
 	CHECK_STATUS(flipaa_preset_from_name(NULL, &pr), FLIPAA_ERROR_NULL);
 	CHECK_STATUS(flipaa_preset_from_name("high", &pr), FLIPAA_OK);
 	CHECK(pr == FLIPAA_PRESET_HIGH);
-	CHECK(flipaa_preset_name((flipaa_preset)9) == NULL);
+	CHECK(flipaa_preset_name((flipaa_preset)FLIPAA_PRESET_COUNT) == NULL);
 	CHECK_STATUS(flipaa_config_preset(&cfg, FLIPAA_PRESET_FAST), FLIPAA_OK);
 	CHECK_STATUS(flipaa_frame_create(&cfg, 8, 8, NULL, NULL), FLIPAA_ERROR_NULL);
 	CHECK_STATUS(flipaa_frame_create(NULL, 8, 8, NULL, &f), FLIPAA_ERROR_NULL);
@@ -888,7 +981,7 @@ static void bad_input(void)
 	BAD(refine, (flipaa_refine)4, FLIPAA_ERROR_OPTION);
 	BAD(escalate, FLIPAA_REFINE_RGSS4, FLIPAA_ERROR_OPTION);         /* same as refine */
 	BAD(threshold_mode, (flipaa_threshold_mode)3, FLIPAA_ERROR_OPTION);
-	BAD(flags, 0x100u, FLIPAA_ERROR_OPTION);
+	BAD(flags, 0x200u, FLIPAA_ERROR_OPTION);
 	BAD(isa, (flipaa_isa)9, FLIPAA_ERROR_OPTION);
 	BAD(threshold_scale, 0.0, FLIPAA_ERROR_THRESHOLD);
 	BAD(threshold_scale, NAN, FLIPAA_ERROR_THRESHOLD);
@@ -1114,7 +1207,12 @@ static void counting(void)
 		for (p = 0; p < 50 * 30; p++)
 			sum += counts[p];
 		CHECK(st.pixels == 50 * 30);
-		if (cfg.refine == FLIPAA_REFINE_TREE) {
+		if (cfg.flags & FLIPAA_FLAG_NOISE_TREE) {
+			/* fast's refined pixels count 3 + 4 samples or more, the
+			 * tree's their 9 or more lattice points */
+			CHECK(sum >= (uint64_t)k * (50 * 30 - st.pixels_refined) + 7 * st.pixels_refined);
+			CHECK(st.refine_rays <= 6 * st.pixels_refined);
+		} else if (cfg.refine == FLIPAA_REFINE_TREE) {
 			/* a refined pixel counts its lattice points (9 or more), which
 			 * it shares with its neighbours */
 			CHECK(sum >= (uint64_t)k * (50 * 30 - st.pixels_refined) + 9 * st.pixels_refined);
@@ -1142,14 +1240,14 @@ static void counting(void)
 static void names(void)
 {
 	static const char *const presets[] = { "paper-tri", "paper-quad", "fast", "high", "tree",
-	                                       "fast-noise", "tree-noise", "corners", "corners-tree" };
+	                                       "fast-noise", "tree-noise", "corners", "corners-tree", "hybrid" };
 	static const char *const modes[] = { "frame", "previous", "fixed" };
 	static const char *const isas[] = { "auto", "scalar", "sse2", "sse41" };
 	flipaa_preset p;
 	flipaa_threshold_mode m;
 	flipaa_isa a;
 	int v;
-	CHECK(FLIPAA_PRESET_COUNT == 9 && FLIPAA_THRESHOLD_MODE_COUNT == 3 && FLIPAA_ISA_COUNT == 4);
+	CHECK(FLIPAA_PRESET_COUNT == 10 && FLIPAA_THRESHOLD_MODE_COUNT == 3 && FLIPAA_ISA_COUNT == 4);
 	for (v = 0; v < FLIPAA_PRESET_COUNT; v++) {
 		CHECK(flipaa_preset_name((flipaa_preset)v) && strcmp(flipaa_preset_name((flipaa_preset)v), presets[v]) == 0);
 		CHECK_STATUS(flipaa_preset_from_name(presets[v], &p), FLIPAA_OK);
@@ -1200,6 +1298,7 @@ int main(void)
 	hot_pixel_frame();
 	quadrants();
 	tree();
+	hybrid();
 	bad_input();
 	faults();
 	counting();
