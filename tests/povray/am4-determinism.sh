@@ -44,8 +44,9 @@ for mode in frame fixed; do
 	am4 tree-$mode-wt1 +APtree +AT$mode +WT1 +BS32 &&
 	am4 tree-$mode-wt4 +APtree +AT$mode +WT4 +BS8 &&
 		same tree-$mode-wt1 tree-$mode-wt4 "tree $mode: +WT1 +BS32 = +WT4 +BS8"
-	# the corners base: every corner shared by four pixels, across blocks
-	for p in corners corners-tree; do
+	# the corners base: every corner shared by four pixels, across blocks;
+	# hybrid: fast's pixels and the tree's side by side
+	for p in corners corners-tree hybrid; do
 		am4 $p-$mode-wt1 +AP$p +AT$mode +WT1 +BS32 &&
 		am4 $p-$mode-wt4 +AP$p +AT$mode +WT4 +BS8 &&
 			same $p-$mode-wt1 $p-$mode-wt4 "$p $mode: +WT1 +BS32 = +WT4 +BS8"

@@ -36,7 +36,7 @@ reject "+AM-1" "$am_msg" +A +AM-1
 reject "+AM3 without +A" "$am_msg" -A +AM3
 printf 'Antialias=on\nSampling_Method=3\n' >am3.ini
 reject "Sampling_Method=3 in an INI file" "$am_msg" am3.ini
-reject "+APbogus" "preset 'bogus': Antialias_Preset (+AP) must be one of paper-tri, paper-quad, fast, high, tree, fast-noise, tree-noise, corners, corners-tree" +A +AM4 +APbogus
+reject "+APbogus" "preset 'bogus': Antialias_Preset (+AP) must be one of paper-tri, paper-quad, fast, high, tree, fast-noise, tree-noise, corners, corners-tree, hybrid" +A +AM4 +APbogus
 reject "+APFAST" "Antialias_Preset (+AP)" +A +AM4 +APFAST
 printf 'Antialias=on\nSampling_Method=4\nAntialias_Preset=nope\n' >preset.ini
 reject "Antialias_Preset=nope in an INI file" "Antialias_Preset (+AP)" preset.ini
@@ -45,7 +45,7 @@ reject "+APtree +R6" "Antialias_Depth (+R) must be 2..5" +A +AM4 +APtree +R6
 reject "+ATbogus" "mode 'bogus': Antialias_Threshold_Mode (+AT) must be one of frame, previous, fixed" +A +AM4 +ATbogus
 
 # every preset and threshold mode is accepted
-for preset in fast high tree paper-tri paper-quad; do
+for preset in fast high tree paper-tri paper-quad hybrid; do
 	for mode in frame previous fixed; do
 		if render "$POVRAY_PATCHED" ok.log +I"$scene" +W24 +H18 +FN +Ook.png +A +AM4 +AP$preset +AT$mode; then
 			pass "+AP$preset +AT$mode renders"

@@ -424,7 +424,8 @@ int main(void)
 {
 	static const flipaa_preset presets[] = { FLIPAA_PRESET_FAST, FLIPAA_PRESET_HIGH, FLIPAA_PRESET_PAPER_TRI,
 	                                         FLIPAA_PRESET_PAPER_QUAD, FLIPAA_PRESET_TREE,
-	                                         FLIPAA_PRESET_CORNERS, FLIPAA_PRESET_CORNERS_TREE };
+	                                         FLIPAA_PRESET_CORNERS, FLIPAA_PRESET_CORNERS_TREE,
+	                                         FLIPAA_PRESET_HYBRID };
 	static const int splits[] = { 2, 3, 7 };
 	int p, s, rows, own_differs = 0, cases = 0;
 	if (!mkdtemp(dir)) {
