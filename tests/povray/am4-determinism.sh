@@ -95,6 +95,11 @@ am4 crows2 +APcorners +ATfixed +SR18 +ER36 +BS8 +WT4 &&
 am4 crows3 +APcorners +ATfixed +SR37 +ER$H +WT1 +BS64 &&
 	oiiotool crows1.png crows2.png --add crows3.png --add -d uint8 -o crows.png &&
 	same corners-fixed-wt1 crows "corners: full render = 3 stitched +SR/+ER strips"
+am4 hrows1 +APhybrid +ATfixed +SR1 +ER17 +WT2 &&
+am4 hrows2 +APhybrid +ATfixed +SR18 +ER36 +BS8 +WT4 &&
+am4 hrows3 +APhybrid +ATfixed +SR37 +ER$H +WT1 +BS64 &&
+	oiiotool hrows1.png hrows2.png --add hrows3.png --add -d uint8 -o hrows.png &&
+	same hybrid-fixed-wt1 hrows "hybrid: full render = 3 stitched +SR/+ER strips"
 # a strip alone must not be the whole image (the stitching must mean something)
 if same_pixels "$full.png" rows2.png; then
 	fail "a partial render equals the full render"
