@@ -154,33 +154,51 @@ typedef struct tree_batch {
 } tree_batch;
 
 /* The pixel's own view: which lattice points (local 0..FA_TREE_RES) it has
- * and where their samples are. */
+ * and a copy of their samples, so that the cells' tests and sums read an
+ * array instead of the call's hash table (each point is read by up to four
+ * cells on two passes a level). */
 typedef struct tree_pixel {
 	int X0, Y0;                       /* lattice coordinates of its corner */
 	int npts;
 	uint8_t have[FA_TREE_POINTS];
-	uint64_t key[FA_TREE_POINTS];
+	fa_sample s[FA_TREE_POINTS];      /* valid where have[] and not pending */
+	int npend;                        /* points queued for tracing, */
+	uint16_t pend[FA_TREE_POINTS];    /* whose samples come after the batch */
 } tree_pixel;
 
-/* Note local point (x, y) of the pixel; queue it for tracing if new. */
+/* Note local point (x, y) of the pixel: its sample from the call's cache,
+ * or queued for tracing if new. */
 static void want_point(const fa_tree_cache *c, tree_pixel *px, tree_batch *b, int x, int y)
 {
 	int k = y * FA_TREE_SIDE + x, q;
-	uint64_t key;
+	const fa_tree_entry *e;
 	if (px->have[k])
 		return;
-	key = point_key(px->X0 + x, px->Y0 + y);
 	px->have[k] = 1;
-	px->key[k] = key;
 	px->npts++;
-	if (cache_find(c, key))
+	e = cache_find(c, point_key(px->X0 + x, px->Y0 + y));
+	if (e) {
+		px->s[k] = e->s;
 		return;
+	}
+	px->pend[px->npend++] = (uint16_t)k;
 	for (q = 0; q < b->n; q++)
 		if (b->X[q] == px->X0 + x && b->Y[q] == px->Y0 + y)
 			return;
 	b->X[b->n] = px->X0 + x;
 	b->Y[b->n] = px->Y0 + y;
 	b->n++;
+}
+
+/* After a batch: the queued points' samples, now in the cache. */
+static void fill_pending(const fa_tree_cache *c, tree_pixel *px)
+{
+	int q;
+	for (q = 0; q < px->npend; q++) {
+		const int k = px->pend[q];
+		px->s[k] = cache_find(c, point_key(px->X0 + k % FA_TREE_SIDE, px->Y0 + k / FA_TREE_SIDE))->s;
+	}
+	px->npend = 0;
 }
 
 /* Trace the queued points in packets of four, jittered by their global name
@@ -234,9 +252,9 @@ typedef struct tree_cell {
 	uint8_t split;
 } tree_cell;
 
-static const fa_sample *point_at(const fa_tree_cache *c, const tree_pixel *px, int x, int y)
+static const fa_sample *point_at(const tree_pixel *px, int x, int y)
 {
-	return &cache_find(c, px->key[y * FA_TREE_SIDE + x])->s;
+	return &px->s[y * FA_TREE_SIDE + x];
 }
 
 /* The running result of a pixel. */
@@ -266,6 +284,7 @@ static flipaa_status refine_tree(const flipaa_frame *fr, const fa_tracer *tr, vo
 	px.X0 = i * FA_TREE_RES;
 	px.Y0 = j * FA_TREE_RES;
 	px.npts = 0;
+	px.npend = 0;
 	b.n = 0;
 
 	/* the primary samples: points of the half-pixel level (FLIPTRI's)
@@ -296,6 +315,7 @@ static flipaa_status refine_tree(const flipaa_frame *fr, const fa_tracer *tr, vo
 		st = trace_batch(fr, c, tr, &b, FLIPAA_RAYS_REFINE);
 		if (st != FLIPAA_OK)
 			return st;
+		fill_pending(c, &px);
 		ncur = 0;
 		for (y = 0; y < FA_TREE_RES; y += h)
 			for (x = 0; x < FA_TREE_RES; x += h) {
@@ -316,10 +336,10 @@ static flipaa_status refine_tree(const flipaa_frame *fr, const fa_tracer *tr, vo
 			const fa_sample *cn[4];
 			uint32_t d = 0;
 			int a, bb, bad = 0;
-			cn[0] = point_at(c, &px, cur[q].x, cur[q].y);
-			cn[1] = point_at(c, &px, cur[q].x + size, cur[q].y);
-			cn[2] = point_at(c, &px, cur[q].x, cur[q].y + size);
-			cn[3] = point_at(c, &px, cur[q].x + size, cur[q].y + size);
+			cn[0] = point_at(&px, cur[q].x, cur[q].y);
+			cn[1] = point_at(&px, cur[q].x + size, cur[q].y);
+			cn[2] = point_at(&px, cur[q].x, cur[q].y + size);
+			cn[3] = point_at(&px, cur[q].x + size, cur[q].y + size);
 			for (a = 0; a < 4; a++)
 				bad |= cn[a]->bad;
 			if (level < depth && !bad) {
@@ -341,7 +361,7 @@ static flipaa_status refine_tree(const flipaa_frame *fr, const fa_tracer *tr, vo
 				if (!(cur[q].split | cur[q + 1].split | cur[q + 2].split | cur[q + 3].split))
 					continue;
 				for (a = 0; a < 9; a++)
-					nine[a] = point_at(c, &px, cur[q].x + (a % 3) * size, cur[q].y + (a / 3) * size);
+					nine[a] = point_at(&px, cur[q].x + (a % 3) * size, cur[q].y + (a / 3) * size);
 				if (fa_noise_like(nine, 9))
 					cur[q].split = cur[q + 1].split = cur[q + 2].split = cur[q + 3].split = 0;
 			}
@@ -355,7 +375,7 @@ static flipaa_status refine_tree(const flipaa_frame *fr, const fa_tracer *tr, vo
 				continue;
 			}
 			for (a = 0; a < 4; a++) {
-				const fa_sample *p = point_at(c, &px, cur[q].x + (a & 1) * size,
+				const fa_sample *p = point_at(&px, cur[q].x + (a & 1) * size,
 				                              cur[q].y + (a >> 1) * size);
 				if (p->bad)
 					continue;
@@ -386,6 +406,7 @@ static flipaa_status refine_tree(const flipaa_frame *fr, const fa_tracer *tr, vo
 		st = trace_batch(fr, c, tr, &b, FLIPAA_RAYS_ESCALATE);
 		if (st != FLIPAA_OK)
 			return st;
+		fill_pending(c, &px);
 		memcpy(cur, next, (size_t)nnext * sizeof *cur);
 		ncur = nnext;
 	}
