@@ -170,7 +170,7 @@ typedef struct tree_pixel {
  * or queued for tracing if new. */
 static void want_point(const fa_tree_cache *c, tree_pixel *px, tree_batch *b, int x, int y)
 {
-	int k = y * FA_TREE_SIDE + x, q;
+	int k = y * FA_TREE_SIDE + x;
 	const fa_tree_entry *e;
 	if (px->have[k])
 		return;
@@ -181,10 +181,9 @@ static void want_point(const fa_tree_cache *c, tree_pixel *px, tree_batch *b, in
 		px->s[k] = e->s;
 		return;
 	}
+	/* new to the call; the batch is this pixel's and have[] lets each of
+	 * its points in once, so it is not in the batch yet */
 	px->pend[px->npend++] = (uint16_t)k;
-	for (q = 0; q < b->n; q++)
-		if (b->X[q] == px->X0 + x && b->Y[q] == px->Y0 + y)
-			return;
 	b->X[b->n] = px->X0 + x;
 	b->Y[b->n] = px->Y0 + y;
 	b->n++;
