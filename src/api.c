@@ -273,15 +273,15 @@ flipaa_status flipaa_config_check(const flipaa_config *cfg)
 	if ((cfg->allocator.alloc == NULL) != (cfg->allocator.free == NULL))
 		return FLIPAA_ERROR_OPTION;
 	/* the tree starts from FLIPTRI's half-pixel points or from the
-	 * pixel's corners and is its own escalation; its depth names the
-	 * finest cell, 1/2^depth px */
+	 * pixel's corners and is its own escalation */
 	if (cfg->refine == FLIPAA_REFINE_TREE &&
 	    ((cfg->primary != FLIPAA_PRIMARY_FLIPTRI && cfg->primary != FLIPAA_PRIMARY_CORNERS) ||
-	     cfg->escalate != FLIPAA_REFINE_NONE ||
-	     cfg->tree_depth < 1 || cfg->tree_depth > FLIPAA_TREE_MAX_DEPTH))
+	     cfg->escalate != FLIPAA_REFINE_NONE))
 		return FLIPAA_ERROR_OPTION;
-	/* where the hybrid applies, its tree needs a depth */
-	if (fa_noise_tree_on(cfg) && (cfg->tree_depth < 1 || cfg->tree_depth > FLIPAA_TREE_MAX_DEPTH))
+	/* its depth (the hybrid's tree's too, where that applies) names the
+	 * finest cell, 1/2^depth px */
+	if ((cfg->refine == FLIPAA_REFINE_TREE || fa_noise_tree_on(cfg)) &&
+	    (cfg->tree_depth < 1 || cfg->tree_depth > FLIPAA_TREE_MAX_DEPTH))
 		return FLIPAA_ERROR_OPTION;
 	if (!(cfg->threshold_scale > 0.0 && cfg->threshold_scale <= 1000.0) ||
 	    !(cfg->escalate_scale > 0.0 && cfg->escalate_scale <= 1000.0) ||

@@ -161,13 +161,11 @@ typedef struct tree_pixel {
 	int X0, Y0;                       /* lattice coordinates of its corner */
 	int npts;
 	uint8_t have[FA_TREE_POINTS];
-	fa_sample s[FA_TREE_POINTS];      /* valid where have[] and not pending */
-	int npend;                        /* points queued for tracing, */
-	uint16_t pend[FA_TREE_POINTS];    /* whose samples come after the batch */
+	fa_sample s[FA_TREE_POINTS];      /* valid where have[], once traced */
 } tree_pixel;
 
 /* Note local point (x, y) of the pixel: its sample from the call's cache,
- * or queued for tracing if new. */
+ * or queued for tracing if new (trace_batch fills it in). */
 static void want_point(const fa_tree_cache *c, tree_pixel *px, tree_batch *b, int x, int y)
 {
 	int k = y * FA_TREE_SIDE + x;
@@ -183,27 +181,16 @@ static void want_point(const fa_tree_cache *c, tree_pixel *px, tree_batch *b, in
 	}
 	/* new to the call; the batch is this pixel's and have[] lets each of
 	 * its points in once, so it is not in the batch yet */
-	px->pend[px->npend++] = (uint16_t)k;
 	b->X[b->n] = px->X0 + x;
 	b->Y[b->n] = px->Y0 + y;
 	b->n++;
 }
 
-/* After a batch: the queued points' samples, now in the cache. */
-static void fill_pending(const fa_tree_cache *c, tree_pixel *px)
-{
-	int q;
-	for (q = 0; q < px->npend; q++) {
-		const int k = px->pend[q];
-		px->s[k] = cache_find(c, point_key(px->X0 + k % FA_TREE_SIDE, px->Y0 + k / FA_TREE_SIDE))->s;
-	}
-	px->npend = 0;
-}
-
-/* Trace the queued points in packets of four, jittered by their global name
- * within a quarter of their own level's spacing either way. */
+/* Trace the pixel's queued points in packets of four, jittered by their
+ * global name within a quarter of their own level's spacing either way,
+ * into the call's cache and the pixel's copies. */
 static flipaa_status trace_batch(const flipaa_frame *fr, fa_tree_cache *c, const fa_tracer *tr,
-                                 tree_batch *b, unsigned kind)
+                                 tree_batch *b, tree_pixel *px, unsigned kind)
 {
 	const double inv = 1.0 / FA_TREE_RES;
 	flipaa_status st;
@@ -236,10 +223,12 @@ static flipaa_status trace_batch(const flipaa_frame *fr, fa_tree_cache *c, const
 		if (fa_trace_packet(tr, &p, kind))
 			return FLIPAA_ERROR_ABORTED;
 		for (l = 0; l < 4 && base + l < b->n; l++) {
-			fa_tree_entry *e = cache_insert(c, point_key(b->X[base + l], b->Y[base + l]));
+			const int X = b->X[base + l], Y = b->Y[base + l];
+			fa_tree_entry *e = cache_insert(c, point_key(X, Y));
 			fa_fill_sample(fr, &e->s, &p, l);
 			if (e->s.bad)
 				tr->stats->nonfinite_samples++;
+			px->s[(Y - px->Y0) * FA_TREE_SIDE + (X - px->X0)] = e->s;
 		}
 	}
 	b->n = 0;
@@ -283,7 +272,6 @@ static flipaa_status refine_tree(const flipaa_frame *fr, const fa_tracer *tr, vo
 	px.X0 = i * FA_TREE_RES;
 	px.Y0 = j * FA_TREE_RES;
 	px.npts = 0;
-	px.npend = 0;
 	b.n = 0;
 
 	/* the primary samples: points of the half-pixel level (FLIPTRI's)
@@ -311,10 +299,9 @@ static flipaa_status refine_tree(const flipaa_frame *fr, const fa_tracer *tr, vo
 		for (y = 0; y <= FA_TREE_RES; y += h)
 			for (x = 0; x <= FA_TREE_RES; x += h)
 				want_point(c, &px, &b, x, y);
-		st = trace_batch(fr, c, tr, &b, FLIPAA_RAYS_REFINE);
+		st = trace_batch(fr, c, tr, &b, &px, FLIPAA_RAYS_REFINE);
 		if (st != FLIPAA_OK)
 			return st;
-		fill_pending(c, &px);
 		ncur = 0;
 		for (y = 0; y < FA_TREE_RES; y += h)
 			for (x = 0; x < FA_TREE_RES; x += h) {
@@ -402,10 +389,9 @@ static flipaa_status refine_tree(const flipaa_frame *fr, const fa_tracer *tr, vo
 				nnext++;
 			}
 		}
-		st = trace_batch(fr, c, tr, &b, FLIPAA_RAYS_ESCALATE);
+		st = trace_batch(fr, c, tr, &b, &px, FLIPAA_RAYS_ESCALATE);
 		if (st != FLIPAA_OK)
 			return st;
-		fill_pending(c, &px);
 		memcpy(cur, next, (size_t)nnext * sizeof *cur);
 		ncur = nnext;
 	}
