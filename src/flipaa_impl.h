@@ -546,8 +546,9 @@ void fa_tracer_init(fa_tracer *tr, flipaa_trace_fn fn, void *user, flipaa_stats 
 /* Hand p to the callback (nothing when no lane is active) and count its
  * rays by kind; returns the callback's answer (nonzero = abort). */
 int fa_trace_packet(const fa_tracer *tr, fa_packet *p, unsigned kind);
-/* Colour, encoded colour and non-finite flag of lane l of a traced packet. */
-void fa_fill_sample(const flipaa_frame *fr, fa_sample *s, const fa_packet *p, int l);
+/* Colour, encoded colour and non-finite flag of lane l of a traced packet
+ * (below, inline: every refinement sample passes through it). */
+static inline void fa_fill_sample(const flipaa_frame *fr, fa_sample *s, const fa_packet *p, int l);
 /* The transmit the library keeps of lane l of a traced packet.  A
  * non-finite filter makes it NaN, so the sample stays non-finite as when
  * filter was kept: f - f is +0 for a finite f, and t + 0 equals t (a -0
@@ -797,6 +798,25 @@ static inline void fa_encode_stored(const flipaa_frame *fr, const fa_stored *s, 
 	e[1] = fa_encode(&fr->enc, s->c[1]);
 	e[2] = fa_encode(&fr->enc, s->c[2]);
 	e[3] = fr->cfg.use_transmit ? fa_encode_powf(t, 1.0f) : 0;
+}
+
+/* s->c[4] set: its non-finite flag and encoding (0 where non-finite) */
+static inline void fa_sample_encode(const flipaa_frame *fr, fa_sample *s)
+{
+	s->bad = (uint8_t)fa_nonfinite(s->c[0], s->c[1], s->c[2], s->c[3]);
+	if (s->bad)
+		s->e[0] = s->e[1] = s->e[2] = s->e[3] = 0;
+	else
+		fa_encode_colour(fr, s->c, s->e);
+}
+
+static inline void fa_fill_sample(const flipaa_frame *fr, fa_sample *s, const fa_packet *p, int l)
+{
+	s->c[0] = p->r[l];
+	s->c[1] = p->g[l];
+	s->c[2] = p->b[l];
+	s->c[FA_CH_TRANSMIT] = fa_packet_t(p, l);
+	fa_sample_encode(fr, s);
 }
 
 #endif /* FLIPAA_IMPL_H */

@@ -44,8 +44,8 @@
 /* Put refinement point s (u[s], v[s]) of pixel (i, j) at this level into
  * lane l of p, jittered by the sample's own hash (so the position does not
  * depend on which other samples share the packet). */
-static void set_refine_lane(const flipaa_frame *fr, fa_packet *p, int l, int i, int j,
-                            int level, int s, const double *u, const double *v, double stratum)
+static inline void set_refine_lane(const flipaa_frame *fr, fa_packet *p, int l, int i, int j,
+                                   int level, int s, const double *u, const double *v, double stratum)
 {
 	double du = 0.0, dv = 0.0;
 	if (fr->cfg.jitter > 0.0) {

@@ -148,8 +148,8 @@ static void halo_indices(const halo_row *hr, const size_t *idx, int n, int p, in
 
 /* The encoding of finite store sample idx, through the call's memo (ta:
  * the store's transmit array). */
-static const uint16_t *memo_encode(const flipaa_frame *fr, const fa_store *st, const float *ta, const fa_scratch *sc,
-                                   size_t idx)
+static inline const uint16_t *memo_encode(const flipaa_frame *fr, const fa_store *st, const float *ta, const fa_scratch *sc,
+                                          size_t idx)
 {
 	fa_memo_entry *m = &sc->memo[idx & sc->memo_mask];
 	if (m->key != idx) {
@@ -160,8 +160,8 @@ static const uint16_t *memo_encode(const flipaa_frame *fr, const fa_store *st, c
 }
 
 /* fa_expand_sample of store sample idx, its encoding through the memo. */
-static void memo_expand(const flipaa_frame *fr, const fa_store *st, const float *ta, const fa_scratch *sc,
-                        size_t idx, fa_sample *s)
+static inline void memo_expand(const flipaa_frame *fr, const fa_store *st, const float *ta, const fa_scratch *sc,
+                               size_t idx, fa_sample *s)
 {
 	const fa_stored *smp = &st->s[idx];
 	memcpy(s->c, smp->c, sizeof smp->c);

@@ -210,30 +210,11 @@ void fa_encoder_free(const flipaa_config *cfg, fa_encoder *en)
 	en->start = NULL;
 }
 
-/* c[4] finite: the sample's encoding; else bad, encoding 0 */
-static void expand(const flipaa_frame *fr, fa_sample *s)
-{
-	s->bad = (uint8_t)fa_nonfinite(s->c[0], s->c[1], s->c[2], s->c[3]);
-	if (s->bad)
-		s->e[0] = s->e[1] = s->e[2] = s->e[3] = 0;
-	else
-		fa_encode_colour(fr, s->c, s->e);
-}
-
 void fa_expand_sample(const flipaa_frame *fr, fa_sample *s, const fa_store *st, size_t i)
 {
 	memcpy(s->c, st->s[i].c, sizeof st->s[i].c);
 	s->c[FA_CH_TRANSMIT] = fa_store_t(st, i);
-	expand(fr, s);
-}
-
-void fa_fill_sample(const flipaa_frame *fr, fa_sample *s, const fa_packet *p, int l)
-{
-	s->c[0] = p->r[l];
-	s->c[1] = p->g[l];
-	s->c[2] = p->b[l];
-	s->c[FA_CH_TRANSMIT] = fa_packet_t(p, l);
-	expand(fr, s);
+	fa_sample_encode(fr, s);
 }
 
 float *fa_store_need_t(const flipaa_config *cfg, fa_store *st)
