@@ -5,6 +5,7 @@
  * SPDX-License-Identifier: AGPL-3.0-or-later
  *
  *   flipaa-bench [--runs N] [--sizes 1024,4096] [--preset NAME] [--tile N]
+ *   flipaa-bench --count flat|checker [--sizes 512] [--preset NAME] [--tile N]
  *
  * For each image size and ISA (scalar, SSE2, SSE4.1) a FRAME-mode frame is
  * rendered in tiles with a trivial trace callback, timing the three stages
@@ -26,6 +27,11 @@
  * pixel of the widest ISA at the first size, read by overhead.sh.  The callback's
  * own (tiny) cost is included, so it is an upper bound.  Nothing here
  * asserts a time.
+ *
+ * --count renders one frame with that callback (the first size, default
+ * 512x512; 64-pixel tiles; the default ISA) and nothing else, for counting
+ * its instructions under valgrind (stages-ir.sh): counts do not move
+ * between runs as the times on a shared machine do.
  */
 #include "flipaa_impl.h"
 
@@ -216,7 +222,7 @@ static int cpu_ok(flipaa_isa isa)
 int main(int argc, char **argv)
 {
 	int sc, runs = 5, tile_arg = 0, tile, nsizes = 0, sizes[8], a, si, ki;
-	const char *sizes_arg = "1024,4096", *preset_name = "fast";
+	const char *sizes_arg = NULL, *preset_name = "fast", *count = NULL;
 	flipaa_preset preset;
 	flipaa_config cfg;
 	float *buf;
@@ -226,11 +232,20 @@ int main(int argc, char **argv)
 		else if (!strcmp(argv[a], "--sizes") && a + 1 < argc) sizes_arg = argv[++a];
 		else if (!strcmp(argv[a], "--preset") && a + 1 < argc) preset_name = argv[++a];
 		else if (!strcmp(argv[a], "--tile") && a + 1 < argc) tile_arg = atoi(argv[++a]);
+		else if (!strcmp(argv[a], "--count") && a + 1 < argc) count = argv[++a];
 		else {
-			fprintf(stderr, "usage: %s [--runs N] [--sizes 1024,4096] [--preset NAME] [--tile N]\n", argv[0]);
+			fprintf(stderr, "usage: %s [--runs N] [--sizes 1024,4096] [--preset NAME] [--tile N]\n"
+			                "       %s --count flat|checker [--sizes 512] [--preset NAME] [--tile N]\n",
+			        argv[0], argv[0]);
 			return 2;
 		}
 	}
+	if (count && strcmp(count, "flat") && strcmp(count, "checker")) {
+		fprintf(stderr, "flipaa-bench: --count takes flat or checker, not '%s'\n", count);
+		return 2;
+	}
+	if (!sizes_arg)
+		sizes_arg = count ? "512" : "1024,4096";
 	if (runs < 1) runs = 1;
 	if (runs > 64) runs = 64;
 	if (tile_arg < 0) tile_arg = 0;
@@ -251,6 +266,24 @@ int main(int argc, char **argv)
 	buf = (float *)malloc((size_t)FLIPAA_MAX_DIM * 64 * 5 * sizeof *buf);
 	if (!buf)
 		return 99;
+	if (count) {
+		stage_times t;
+		int w = nsizes > 0 ? sizes[0] : 512;
+		tile = tile_arg ? tile_arg : 64;
+		if (tile > w)
+			tile = w;
+		if ((size_t)tile * tile > (size_t)FLIPAA_MAX_DIM * 64) /* the output buffer's size */
+			tile = 64;
+		flipaa_config_preset(&cfg, preset);
+		cfg.threshold_mode = FLIPAA_THRESHOLD_FRAME;
+		if (run_frame(&cfg, w, w, tile, buf, &t, strcmp(count, "flat") ? trace_checker : trace_flat) != 0)
+			return 99;
+		printf("flipaa-bench --count %s: preset %s, %dx%d, tiles %d, refined %llu, escalated %llu\n", count,
+		       preset_name, w, w, tile, (unsigned long long)t.stats.pixels_refined,
+		       (unsigned long long)t.stats.pixels_escalated);
+		free(buf);
+		return 0;
+	}
 
 	printf("flipaa %s bench: preset %s, FRAME mode, median of %d runs\n",
 	       FLIPAA_VERSION_STRING, preset_name, runs);
