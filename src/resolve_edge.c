@@ -108,21 +108,30 @@ uint32_t fa_farthest_pair(const fa_sample *s, int n, int *a, int *b)
 		 * with y; without transmit (every e[3] 0, so w = z) the 4 distinct
 		 * ones in one, (x + z, x - z, y + z, y - z) */
 		__m128i hi0 = _mm_setzero_si128(), hi1 = hi0, lo0 = hi0, lo1 = hi0, ih0 = hi0, ih1 = hi0, il0 = hi0, il1 = hi0;
+		/* lane signs of e[1] and e[2] in (x + z, x - z, y + z, y - z) */
+		const __m128i m1 = _mm_set_epi32(-1, -1, 0, 0), m2 = _mm_set_epi32(-1, 0, -1, 0);
 		unsigned t = 0;
 		for (p = 0; p < n; p++)
 			t |= s[p].e[3];
 		for (p = 0; p < n; p++) {
 			const uint16_t *e = s[p].e;
-			const int32_t x = (int32_t)e[0] + e[1], y = (int32_t)e[0] - e[1];
-			const int32_t z = (int32_t)e[2] + e[3], w = (int32_t)e[2] - e[3];
 			const __m128i at = _mm_set1_epi32(p);
 			__m128i pr0, pr1 = hi1;
 			if (t) {
+				const int32_t x = (int32_t)e[0] + e[1], y = (int32_t)e[0] - e[1];
+				const int32_t z = (int32_t)e[2] + e[3], w = (int32_t)e[2] - e[3];
 				const __m128i zw = _mm_set_epi32(-w, w, -z, z);
 				pr0 = _mm_add_epi32(_mm_set1_epi32(x), zw);
 				pr1 = _mm_add_epi32(_mm_set1_epi32(y), zw);
 			} else {
-				pr0 = _mm_add_epi32(_mm_set_epi32(y, y, x, x), _mm_set_epi32(-z, z, -z, z));
+				/* e[3] is 0: e[0] + (+-e[1]) + (+-e[2]) from the four
+				 * channels widened in one register, not set lane by lane */
+				const __m128i v = _mm_unpacklo_epi16(_mm_loadl_epi64((const __m128i *)(const void *)e),
+				                                     _mm_setzero_si128());
+				const __m128i b1 = _mm_shuffle_epi32(v, 0x55), b2 = _mm_shuffle_epi32(v, 0xaa);
+				pr0 = _mm_add_epi32(_mm_shuffle_epi32(v, 0x00),
+				                    _mm_add_epi32(_mm_sub_epi32(_mm_xor_si128(b1, m1), m1),
+				                                  _mm_sub_epi32(_mm_xor_si128(b2, m2), m2)));
 			}
 			if (p == 0) {
 				hi0 = lo0 = pr0;
