@@ -70,8 +70,14 @@ for cb in flat checker; do
 				}
 		}
 		END {
+			split("flipaa_frame_create flipaa_presample flipaa_frame_finish_presample flipaa_render_tile", want, " ")
+			for (i = 1; i <= 4; i++)
+				if (!(want[i] in n)) {
+					printf "stages-ir: %s not in the %s profile; not measured\n", want[i], cb
+					exit 1
+				}
 			printf "%-9s %8.1f %10.1f %17.1f %12.1f %8.1f  %s\n", cb, row("flipaa_frame_create"),
 			       row("flipaa_presample"), row("flipaa_frame_finish_presample"), row("flipaa_render_tile"),
 			       row("flipaa_presample") + row("flipaa_frame_finish_presample") + row("flipaa_render_tile"), what
-		}' "$scratch/$cb.txt"
+		}' "$scratch/$cb.txt" || exit 1
 done
