@@ -60,7 +60,7 @@ for cb in flat checker; do
 	callgrind_annotate --inclusive=yes --threshold=100 "$scratch/$cb.cg" >"$scratch/$cb.txt" 2>/dev/null
 	# rows: "N (p%)  FILE:FUNCTION [OBJECT]"; the first row of each API function
 	awk -v px="$((size * size))" -v cb="$cb" -v what="$(sed -n 's/^flipaa-bench --count [a-z]*: preset [^,]*, [0-9x]*, tiles [0-9]*, //p' "$scratch/$cb.out")" '
-		function row(f,   i) { return (f in n) ? n[f] / px : 0 }
+		function row(f) { return n[f] / px }
 		{
 			for (i = 2; i <= NF; i++)
 				if (match($i, /:flipaa_(frame_create|presample|frame_finish_presample|render_tile)$/)) {
