@@ -17,6 +17,9 @@
 #include <limits.h>
 
 #define FA_NSLOTS 2
+/* the primary patterns (FLIPTRI, FLIPQUAD, CORNERS); fz_enum also gives
+ * values just beyond them */
+#define FZ_PRIMARIES (FLIPAA_PRIMARY_CORNERS + 1)
 
 typedef struct fa_slot {
 	flipaa_frame *f;
@@ -457,25 +460,27 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		case 15: { /* unique sample counts of any rectangle */
 			flipaa_rect r = fa_rect(&in, 64, 64);
 			r.x0 = fa_huge(r.x0); r.y0 = fa_huge(r.y0); r.x1 = fa_huge(r.x1); r.y1 = fa_huge(r.y1);
-			int prim = fz_enum(&in, 2, arg & 1);
+			int prim = fz_enum(&in, FZ_PRIMARIES, arg & 1);
 			uint64_t n = flipaa_unique_primary_samples((flipaa_primary)prim, (arg & 0x30) == 0x30 ? NULL : &r);
-			if ((arg & 0x30) == 0x30 || r.x1 <= r.x0 || r.y1 <= r.y0 || (prim != 0 && prim != 1) ||
+			if ((arg & 0x30) == 0x30 || r.x1 <= r.x0 || r.y1 <= r.y0 || prim < 0 || prim >= FZ_PRIMARIES ||
 			    r.x0 < 0 || r.y0 < 0 || r.x1 > FLIPAA_MAX_DIM || r.y1 > FLIPAA_MAX_DIM) {
 				FZ_CHECK(n == 0);
 			} else {
-				/* at least one sample per pixel for FLIPTRI, two for FLIPQUAD */
+				/* at least one sample per pixel for FLIPTRI and CORNERS,
+				 * two for FLIPQUAD */
 				uint64_t pw = (uint64_t)((int64_t)r.x1 - r.x0), ph = (uint64_t)((int64_t)r.y1 - r.y0);
 				if (pw < (1u << 24) && ph < (1u << 24))
-					FZ_CHECK(n >= pw * ph * (prim ? 2u : 1u));
+					FZ_CHECK(n >= pw * ph * (prim == FLIPAA_PRIMARY_FLIPQUAD ? 2u : 1u));
 			}
 			break;
 		}
 		case 16: { /* pattern points anywhere */
 			double u[16], v[16];
-			int i = fa_huge(fa_int(&in)), j = fa_huge(fa_int(&in)), n, pr = fz_enum(&in, 2, arg & 1), rf = fz_enum(&in, 3, (arg >> 1) % 3);
+			int i = fa_huge(fa_int(&in)), j = fa_huge(fa_int(&in)), n, pr = fz_enum(&in, FZ_PRIMARIES, arg & 1), rf = fz_enum(&in, 3, (arg >> 1) % 3);
 			int inside = i >= 0 && i < FLIPAA_MAX_DIM && j >= 0 && j < FLIPAA_MAX_DIM;
 			n = flipaa_primary_points((flipaa_primary)pr, i, j, u, v);
-			FZ_CHECK(n == (!inside ? 0 : pr == 0 ? 3 : pr == 1 ? 4 : 0));
+			FZ_CHECK(n == (!inside ? 0 : pr == FLIPAA_PRIMARY_FLIPTRI ? 3
+			                     : pr == FLIPAA_PRIMARY_FLIPQUAD || pr == FLIPAA_PRIMARY_CORNERS ? 4 : 0));
 			for (q = 0; q < n; q++)
 				FZ_CHECK(u[q] >= 0.0 && u[q] <= 1.0 && v[q] >= 0.0 && v[q] <= 1.0);
 			n = flipaa_refine_points((flipaa_refine)rf, i, j, u, v);
