@@ -267,16 +267,24 @@ typedef struct fa_grad_job {
 	uint32_t *gsum;   /* [n] sum of the pair-wise gradients */
 } fa_grad_job;
 
-/* Resolve job: out[p * FA_CH + ch] = (pw[p] * psum + rsum[ch * stride + p]) / count[p]
- * with psum = ((c[s0] + c[s1]) + c[s2]) (+ c[s3]) where channel ch of slot s
- * of pixel p is c[(s * FA_CH + ch) * stride + p]; count 0 gives 0. */
+/* Resolve job for n pixels with k primary samples each.  Sample s of pixel
+ * p is the record of rec floats at c + rec * i, i = idx[s * n + p] (idx
+ * NULL: i = s * n + p): r, g, b and, where rec is 4, transmit (rec 3 is the
+ * store's own record, whose transmit is 0 here).  For each channel ch of
+ * r, g, b, transmit:
+ *     v = (pw[p] * psum + rsum[p * FA_CH + ch]) / count[p]   (count 0 gives 0)
+ * with psum = ((c_0 + c_1) + c_2) (+ c_3), and out[p * 5 .. p * 5 + 4] =
+ * r, g, b, 0 (filter: not carried), transmit: flipaa_render_tile's pixels.
+ * With rec 3 the SIMD twins load 16 bytes a record, so c must have one
+ * readable float past its last record (the stores keep one). */
 typedef struct fa_resolve_job {
-	int n, k, stride;
+	int n, k, rec;
 	const float *c;
-	const float *rsum;
+	const size_t *idx;
+	const float *rsum;       /* [n][FA_CH] */
 	const float *count;
 	const float *pw;
-	float *out;              /* [n][FA_CH] */
+	float *out;              /* [n][5] */
 } fa_resolve_job;
 
 typedef struct fa_kernels {
@@ -615,15 +623,16 @@ typedef struct fa_scratch {
 	unsigned char *mem;   /* the one allocation; fa_scratch_free frees it */
 	fa_rowbuf rb;         /* [row] */
 	uint8_t *decision;    /* [decide] FA_DECIDE_* bits */
-	float *prim_colour;   /* [4 slots][FA_CH ch][resolve] primary colours */
+	float *prim_colour;   /* [4 slots][resolve][FA_CH ch] primary colours, gathered
+	                         only where the store has transmits or non-finite samples */
 	size_t *prim_idx;     /* [4 slots][resolve] their store indices */
-	float *refined_sum;   /* [FA_CH ch][resolve] refinement samples' weighted sums */
+	float *refined_sum;   /* [resolve][FA_CH ch] refinement samples' weighted sums */
 	float *count;         /* [resolve] total weight of the pixel's samples */
 	float *prim_weight;   /* [resolve] weight of each primary sample */
-	fa_stored *samples;   /* [samples] */
+	fa_stored *samples;   /* [samples + 1]: one spare for the resolve's 16-byte loads */
 	float *samples_t;     /* [samples] their transmits */
 	fa_aux *aux;          /* [samples] with FLIPAA_FLAGS_SIGNALS, else NULL */
-	float *out;           /* [tile][FA_CH] staged output: written out only when the
+	float *out;           /* [tile][5] staged output (r, g, b, 0, t): written out only when the
 	                         whole tile succeeded, so an aborted call writes nothing */
 	uint8_t *counts;      /* [tile] staged sample counts */
 	fa_memo_entry *memo;  /* [memo] encodings met (fa_memo_entry) */

@@ -234,19 +234,21 @@ flipaa_status flipaa_frame_create(const flipaa_config *cfg, int width, int heigh
 	if (cfg->threshold_mode == FLIPAA_THRESHOLD_FRAME) {
 		size_t samples, pixels = (size_t)(f->win.x1 - f->win.x0) * (size_t)(f->win.y1 - f->win.y0);
 		fa_store_ranges(cfg->primary, &f->win, fa_halo_on(cfg) ? &whole : NULL, &f->store);
-		/* one block: the samples, then a byte per pixel of the window */
-		if (!fa_mul_size(f->store.count, sizeof(fa_stored), &samples) || samples > SIZE_MAX - pixels) {
+		/* one block: the samples, then a byte per pixel of the window and
+		 * a float, so the resolve's 16-byte load of the last sample stays
+		 * inside it */
+		if (!fa_mul_size(f->store.count, sizeof(fa_stored), &samples) || samples > SIZE_MAX - pixels - sizeof(float)) {
 			fa_encoder_free(cfg, &f->enc);
 			fa_free(cfg, f);
 			return FLIPAA_ERROR_NOMEM;
 		}
-		f->store.s = (fa_stored *)fa_alloc(cfg, samples + pixels);
+		f->store.s = (fa_stored *)fa_alloc(cfg, samples + pixels + sizeof(float));
 		if (!f->store.s) {
 			fa_encoder_free(cfg, &f->enc);
 			fa_free(cfg, f);
 			return FLIPAA_ERROR_NOMEM;
 		}
-		memset(f->store.s, 0, samples + pixels);
+		memset(f->store.s, 0, samples + pixels + sizeof(float));
 		f->decision = (uint8_t *)f->store.s + samples;
 		release_init(f);
 		if (fa_signals_on(cfg)) {
@@ -292,7 +294,8 @@ size_t flipaa_frame_bytes(const flipaa_frame *frame)
 	if (!frame)
 		return 0;
 	return sizeof *frame + frame->enc.bytes + (frame->store.s ? frame->store.count * sizeof(fa_stored) +
-	                        (size_t)(frame->win.x1 - frame->win.x0) * (size_t)(frame->win.y1 - frame->win.y0) : 0) +
+	                        (size_t)(frame->win.x1 - frame->win.x0) * (size_t)(frame->win.y1 - frame->win.y0) +
+	                        sizeof(float) : 0) +
 	       (fa_store_tarray(&frame->store) ? frame->store.count * sizeof(float) : 0) +
 	       (frame->store.aux ? frame->store.count * sizeof(fa_aux) : 0);
 }

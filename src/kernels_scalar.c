@@ -41,18 +41,26 @@ void fa_gradients_scalar(const fa_grad_job *job)
 
 void fa_resolve_scalar(const fa_resolve_job *job)
 {
-	const int n = job->n, k = job->k, st = job->stride;
+	const int n = job->n, k = job->k, rec = job->rec;
 	int p, ch, s;
 	for (p = 0; p < n; p++) {
-		float *o = job->out + (size_t)p * FA_CH;
-		float cnt = job->count[p], pw = job->pw[p];
+		float *o = job->out + (size_t)p * 5, v[FA_CH];
+		const float cnt = job->count[p], pw = job->pw[p];
+		const float *c[4] = { NULL, NULL, NULL, NULL };
+		for (s = 0; s < k; s++)
+			c[s] = job->c + (size_t)rec * (job->idx ? job->idx[(size_t)s * n + p] : (size_t)s * n + p);
 		for (ch = 0; ch < FA_CH; ch++) {
-			float sum = job->c[(size_t)ch * st + p];
+			float sum = ch < rec ? c[0][ch] : 0.0f;
 			for (s = 1; s < k; s++)
-				sum = sum + job->c[(size_t)(s * FA_CH + ch) * st + p];
+				sum = sum + (ch < rec ? c[s][ch] : 0.0f);
 			sum = pw * sum;
-			sum = sum + job->rsum[(size_t)ch * st + p];
-			o[ch] = cnt > 0.0f ? sum / cnt : 0.0f;
+			sum = sum + job->rsum[(size_t)p * FA_CH + ch];
+			v[ch] = cnt > 0.0f ? sum / cnt : 0.0f;
 		}
+		o[0] = v[0];
+		o[1] = v[1];
+		o[2] = v[2];
+		o[3] = 0.0f;
+		o[4] = v[FA_CH_TRANSMIT];
 	}
 }

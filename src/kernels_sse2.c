@@ -80,41 +80,49 @@ void FA_SSE_SUFFIX(fa_gradients)(const fa_grad_job *job)
 	}
 }
 
+/* The resolve of pixel p from the sum of its primaries' records (see
+ * fa_resolve_job), lane 3 transmit. */
+static inline void resolve_pixel(const fa_resolve_job *job, int p, __m128 sum)
+{
+	const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+	const __m128 rgb = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1));
+	__m128 cnt, ok, v;
+	sum = _mm_mul_ps(_mm_set1_ps(job->pw[p]), sum);
+	sum = _mm_add_ps(sum, _mm_loadu_ps(job->rsum + (size_t)p * FA_CH));
+	/* count 0 divides by 1 and is then masked to 0 */
+	cnt = _mm_set1_ps(job->count[p]);
+	ok = _mm_cmpgt_ps(cnt, zero);
+	v = _mm_and_ps(ok, _mm_div_ps(sum, _mm_or_ps(_mm_and_ps(ok, cnt), _mm_andnot_ps(ok, one))));
+	_mm_storeu_ps(job->out + (size_t)p * 5, _mm_and_ps(v, rgb));
+	_mm_store_ss(job->out + (size_t)p * 5 + 4, _mm_shuffle_ps(v, v, _MM_SHUFFLE(3, 3, 3, 3)));
+}
+
 void FA_SSE_SUFFIX(fa_resolve)(const fa_resolve_job *job)
 {
-	const int n = job->n, k = job->k, st = job->stride;
-	const __m128 zero = _mm_setzero_ps();
-	int p = 0;
-	for (; p + 4 <= n; p += 4) {
-		__m128 cnt = _mm_loadu_ps(job->count + p);
-		__m128 ok = _mm_cmpgt_ps(cnt, zero);
-		__m128 pw = _mm_loadu_ps(job->pw + p);
-		float res[FA_CH][4];
-		int ch, s, l;
-		for (ch = 0; ch < FA_CH; ch++) {
-			__m128 sum = _mm_loadu_ps(job->c + (size_t)ch * st + p);
-			for (s = 1; s < k; s++)
-				sum = _mm_add_ps(sum, _mm_loadu_ps(job->c + (size_t)(s * FA_CH + ch) * st + p));
-			sum = _mm_mul_ps(pw, sum);
-			sum = _mm_add_ps(sum, _mm_loadu_ps(job->rsum + (size_t)ch * st + p));
-			/* lanes with count 0 divide by 1 and are then masked to 0 */
-			_mm_storeu_ps(res[ch], _mm_and_ps(ok, _mm_div_ps(sum, _mm_or_ps(_mm_and_ps(ok, cnt),
-			                                                   _mm_andnot_ps(ok, _mm_set1_ps(1.0f))))));
+	/* a pixel's four channels in one register: the records are loaded
+	 * whole (rec 3: with the next record's first float, masked off after
+	 * the sum as the scalar's 0 transmits), so any n runs here */
+	const int n = job->n, k = job->k, rec = job->rec;
+	const float *c = job->c;
+	const __m128 rgb = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1));
+	int p, s;
+	if (job->idx && rec == 3 && k == 3) {
+		/* FLIPTRI from the store, the common case */
+		const size_t *i0 = job->idx, *i1 = i0 + n, *i2 = i1 + n;
+		for (p = 0; p < n; p++) {
+			__m128 sum = _mm_add_ps(_mm_add_ps(_mm_loadu_ps(c + 3 * i0[p]), _mm_loadu_ps(c + 3 * i1[p])),
+			                        _mm_loadu_ps(c + 3 * i2[p]));
+			resolve_pixel(job, p, _mm_and_ps(sum, rgb));
 		}
-		for (l = 0; l < 4; l++) {
-			float *o = job->out + (size_t)(p + l) * FA_CH;
-			for (ch = 0; ch < FA_CH; ch++)
-				o[ch] = res[ch][l];
-		}
+		return;
 	}
-	if (p < n) {
-		fa_resolve_job tail = *job;
-		tail.n = n - p;
-		tail.c = job->c + p;
-		tail.rsum = job->rsum + p;
-		tail.count = job->count + p;
-		tail.pw = job->pw + p;
-		tail.out = job->out + (size_t)p * FA_CH;
-		fa_resolve_scalar(&tail);
+	for (p = 0; p < n; p++) {
+		__m128 sum = _mm_setzero_ps();
+		for (s = 0; s < k; s++) {
+			const size_t i = job->idx ? job->idx[(size_t)s * n + p] : (size_t)s * n + p;
+			const __m128 x = _mm_loadu_ps(c + (size_t)rec * i);
+			sum = s == 0 ? x : _mm_add_ps(sum, x);
+		}
+		resolve_pixel(job, p, rec == 4 ? sum : _mm_and_ps(sum, rgb));
 	}
 }

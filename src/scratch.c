@@ -27,8 +27,8 @@ flipaa_status fa_scratch_alloc(const flipaa_config *cfg, const fa_scratch_size *
 	const size_t sig = fa_signals_on(cfg) ? 1 : 0;
 	const size_t count[PARTS] = {
 		16 * size->row, size->row, size->row, size->row, size->decide,
-		4 * FA_CH * size->resolve, FA_CH * size->resolve, size->resolve, size->resolve, size->samples,
-		FA_CH * size->tile, size->tile, sig * size->row, sig * size->samples, 4 * size->row, 4 * size->row,
+		4 * FA_CH * size->resolve, FA_CH * size->resolve, size->resolve, size->resolve,
+		size->samples ? size->samples + 1 : 0, 5 * size->tile, size->tile, sig * size->row, sig * size->samples, 4 * size->row, 4 * size->row,
 		4 * size->row, 4 * size->resolve, size->memo, size->samples
 	};
 	const size_t elem[PARTS] = {

@@ -11,6 +11,7 @@
 #include <string.h>
 
 _Static_assert(FA_CH == 4, "gather_row writes r, g, b and transmit by hand");
+_Static_assert(sizeof(fa_stored) == 3 * sizeof(float), "the resolve reads the store's records as 3 floats");
 
 /* The pixels a tile call reads beyond its own. */
 typedef struct fa_tile_plan {
@@ -41,60 +42,45 @@ static void plan_tile(const flipaa_frame *fr, const flipaa_rect *tile, fa_tile_p
 	pl->decide = dec;
 }
 
-/* The primary colours of row j of the tile, slot by slot, into the resolve
- * buffer (non-finite ones as 0); each pixel's finite ones into count[p],
- * the weight of a pixel that is not refined.  Returns k. */
-static int gather_row(const flipaa_frame *fr, const fa_store *st, int x0, int j, int tw, fa_scratch *sc)
+/* Row j of the tile's primary samples for the resolve: their store indices
+ * (sc->prim_idx, which refinement reads too), and each pixel's count of
+ * finite ones in count[p], the weight of a pixel that is not refined.
+ * Where the store has no transmit array and nothing non-finite the resolve
+ * reads the store's records themselves; else the samples are gathered
+ * into 4-float records (r, g, b, transmit; non-finite ones as 0).  Sets
+ * the resolve job's sample source and returns k. */
+static int gather_row(const flipaa_frame *fr, const fa_store *st, int x0, int j, int tw, fa_scratch *sc,
+                      fa_resolve_job *job)
 {
 	size_t *idx = sc->prim_idx;
 	int k = fa_row_indices(fr->cfg.primary, st, x0, j, tw, idx), s, p;
 	const float *ta = fa_store_tarray(st);
 	if (!ta && fa_store_all_finite(st)) {
 		/* the common case: no transmit array, nothing non-finite */
-		for (s = 0; s < k; s++) {
-			float *c0 = sc->prim_colour + (size_t)s * FA_CH * tw, *c1 = c0 + tw, *c2 = c1 + tw, *c3 = c2 + tw;
-			const size_t *ix = idx + (size_t)s * tw;
-			for (p = 0; p < tw; p++) {
-				const fa_stored *smp = &st->s[ix[p]];
-				c0[p] = smp->c[0];
-				c1[p] = smp->c[1];
-				c2[p] = smp->c[2];
-				c3[p] = 0.0f;
-			}
-		}
+		job->c = st->s[0].c;
+		job->idx = idx;
+		job->rec = 3;
 		for (p = 0; p < tw; p++)
 			sc->count[p] = (float)k;
 		return k;
 	}
+	job->c = sc->prim_colour;
+	job->idx = NULL;
+	job->rec = FA_CH;
 	for (p = 0; p < tw; p++)
 		sc->count[p] = 0.0f;
 	for (s = 0; s < k; s++) {
-		/* the slot's four channel rows, written out */
-		float *c0 = sc->prim_colour + (size_t)s * FA_CH * tw, *c1 = c0 + tw, *c2 = c1 + tw, *c3 = c2 + tw;
+		float *c = sc->prim_colour + (size_t)s * FA_CH * tw;
 		const size_t *ix = idx + (size_t)s * tw;
-		/* without a transmit array every transmit is 0: its own loop,
-		 * as the compiler does not split one on ta */
-		if (ta) {
-			for (p = 0; p < tw; p++) {
-				const fa_stored *smp = &st->s[ix[p]];
-				const float tv = ta[ix[p]];
-				int ok = !fa_stored_bad(smp, tv);
-				c0[p] = ok ? smp->c[0] : 0.0f;
-				c1[p] = ok ? smp->c[1] : 0.0f;
-				c2[p] = ok ? smp->c[2] : 0.0f;
-				c3[p] = ok ? tv : 0.0f;
-				sc->count[p] += ok ? 1.0f : 0.0f;
-			}
-		} else {
-			for (p = 0; p < tw; p++) {
-				const fa_stored *smp = &st->s[ix[p]];
-				int ok = !fa_stored_bad(smp, 0.0f);
-				c0[p] = ok ? smp->c[0] : 0.0f;
-				c1[p] = ok ? smp->c[1] : 0.0f;
-				c2[p] = ok ? smp->c[2] : 0.0f;
-				c3[p] = 0.0f;
-				sc->count[p] += ok ? 1.0f : 0.0f;
-			}
+		for (p = 0; p < tw; p++, c += FA_CH) {
+			const fa_stored *smp = &st->s[ix[p]];
+			const float tv = fa_t_at(ta, ix[p]);
+			int ok = !fa_stored_bad(smp, tv);
+			c[0] = ok ? smp->c[0] : 0.0f;
+			c[1] = ok ? smp->c[1] : 0.0f;
+			c[2] = ok ? smp->c[2] : 0.0f;
+			c[3] = ok ? tv : 0.0f;
+			sc->count[p] += ok ? 1.0f : 0.0f;
 		}
 	}
 	return k;
@@ -269,6 +255,30 @@ static int halo_refines(const flipaa_frame *fr, const fa_store *st, const halo_r
 	return 0;
 }
 
+/* The first column from p on (below end) that render_row's pixel loop must
+ * look at when the halo test is on: it passes over a pixel that has
+ * FA_DECIDE_FLAT among four FA_DECIDE_FLAT neighbours and no
+ * REFINE, OBJECT or QUIET bit (nothing to count, nothing to refine), and
+ * here eight such pixels are passed at a time, most of a frame's.  The
+ * caller guarantees drow[p - 1] .. drow[end] readable and dup, ddown set. */
+static int skip_flat(const uint8_t *drow, const uint8_t *dup, const uint8_t *ddown, int p, int end)
+{
+	const uint64_t ones = 0x0101010101010101u;
+	const uint64_t flat = ones * FA_DECIDE_FLAT, busy = ones * (FA_DECIDE_REFINE | FA_DECIDE_OBJECT | FA_DECIDE_QUIET);
+	while (p + 8 <= end) {
+		uint64_t l, c, r, u, d;
+		memcpy(&l, drow + p - 1, 8);
+		memcpy(&c, drow + p, 8);
+		memcpy(&r, drow + p + 1, 8);
+		memcpy(&u, dup + p, 8);
+		memcpy(&d, ddown + p, 8);
+		if ((l & c & r & u & d & flat) != flat || (c & busy))
+			break;
+		p += 8;
+	}
+	return p;
+}
+
 /* Row j of the tile: gather, refine where the decisions say so, weigh and
  * resolve into the staged output.  A pixel that is not refined resolves
  * to the box of its finite primaries (weight 1 each, nothing added). */
@@ -276,7 +286,7 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
                                 int j, const fa_tracer *tr, void *call, fa_scratch *sc, int want_counts)
 {
 	const flipaa_rect *tile = &pl->tile;
-	int tw = tile->x1 - tile->x0, p, k, ch;
+	int tw = tile->x1 - tile->x0, p, k, ch, scan_from, flat_end;
 	/* frame mode decided the whole window once; one-pass modes the tile's
 	 * decision rectangle */
 	const flipaa_rect *dr = pl->one_pass ? &pl->decide : &fr->win;
@@ -291,7 +301,7 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 	uint8_t *counts = sc->counts + (size_t)(j - tile->y0) * tw;
 	fa_resolve_job job;
 	halo_row hr;
-	k = gather_row(fr, st, tile->x0, j, tw, sc);
+	k = gather_row(fr, st, tile->x0, j, tw, sc, &job);
 	halo_row_init(fr, st, j, &hr);
 	memset(sc->refined_sum, 0, (size_t)FA_CH * tw * sizeof *sc->refined_sum);
 	for (p = 0; p < tw; p++) {
@@ -299,6 +309,10 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 		if (want_counts)
 			counts[p] = (uint8_t)sc->count[p];
 	}
+	/* skip_flat's columns: a left and a right neighbour in the decisions
+	 * (the window's, or the tile's decision rectangle) */
+	scan_from = fa_imax(0, 1 - cx);
+	flat_end = fa_imin(tw, (int)dstride - cx - 1);
 	for (p = 0; p < tw; p++) {
 		int finite_prims;
 		fa_pixel px;
@@ -322,8 +336,16 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 			/* a flat pixel among flat neighbours: its halo samples
 			 * have its encoding (FA_DECIDE_FLAT) */
 			if ((drow[p] & FA_DECIDE_FLAT) && dup && ddown && cx + p > 0 && cx + p + 1 < (int)dstride &&
-			    (drow[p - 1] & dup[p] & ddown[p] & drow[p + 1] & FA_DECIDE_FLAT))
+			    (drow[p - 1] & dup[p] & ddown[p] & drow[p + 1] & FA_DECIDE_FLAT)) {
+				/* and the run of such pixels after it, eight at a
+				 * time; where eight fail, the next eight go one by one */
+				if (p + 1 >= scan_from) {
+					int q = skip_flat(drow, dup, ddown, p + 1, flat_end);
+					scan_from = q == p + 1 ? q + 8 : q;
+					p = q - 1;
+				}
 				continue;
+			}
 			if (!halo_refines(fr, st, &hr, sc, tw, p, tile->x0 + p))
 				continue;
 		}
@@ -338,7 +360,7 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 		if (ref.escalated)
 			tr->stats->pixels_escalated++;
 		for (ch = 0; ch < FA_CH; ch++)
-			sc->refined_sum[ch * tw + p] = ref.sum[ch];
+			sc->refined_sum[p * FA_CH + ch] = ref.sum[ch];
 		if (ref.own_primaries) {
 			sc->prim_weight[p] = 0.0f;
 			sc->count[p] = ref.weight;
@@ -352,12 +374,10 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 	}
 	job.n = tw;
 	job.k = k;
-	job.stride = tw;
-	job.c = sc->prim_colour;
 	job.rsum = sc->refined_sum;
 	job.count = sc->count;
 	job.pw = sc->prim_weight;
-	job.out = sc->out + (size_t)(j - tile->y0) * tw * FA_CH;
+	job.out = sc->out + (size_t)(j - tile->y0) * tw * 5;
 	fr->k->resolve(&job);
 	return FLIPAA_OK;
 }
@@ -455,17 +475,7 @@ flipaa_status flipaa_render_tile(flipaa_frame *frame, const flipaa_rect *tile,
 			goto done;
 	}
 	for (j = 0; j < th; j++) {
-		/* r, g, b, filter (not carried: 0), transmit */
-		const float *s = sc.out + (size_t)j * tw * FA_CH;
-		float *o = out + (size_t)j * out_stride;
-		int p;
-		for (p = 0; p < tw; p++, s += FA_CH, o += 5) {
-			o[0] = s[0];
-			o[1] = s[1];
-			o[2] = s[2];
-			o[3] = 0.0f;
-			o[4] = s[FA_CH_TRANSMIT];
-		}
+		memcpy(out + (size_t)j * out_stride, sc.out + (size_t)j * tw * 5, (size_t)tw * 5 * sizeof *out);
 		if (counts)
 			memcpy(counts + (size_t)j * counts_stride, sc.counts + (size_t)j * tw, (size_t)tw);
 	}

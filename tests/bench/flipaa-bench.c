@@ -161,13 +161,14 @@ static void kernel_only(const kernel_set *ks, int k, int runs, double *grad_mps,
 	uint16_t *e = (uint16_t *)malloc(16 * N * sizeof *e);
 	uint32_t *gmax = (uint32_t *)malloc(N * sizeof *gmax), *gsum = (uint32_t *)malloc(N * sizeof *gsum);
 	float *c = (float *)malloc(4 * FA_CH * N * sizeof *c), *rsum = (float *)malloc((FA_CH + 1) * N * sizeof *rsum);
-	float *out = (float *)malloc(FA_CH * N * sizeof *out), *pw = (float *)malloc(N * sizeof *pw);
+	float *out = (float *)malloc(5 * N * sizeof *out), *pw = (float *)malloc(N * sizeof *pw);
+	size_t *idx = (size_t *)malloc(4 * N * sizeof *idx);
 	double tg[32], tr[32];
 	int i, r, rep;
 	fa_grad_job gj;
 	fa_resolve_job rj;
 	uint32_t seed = 12345;
-	if (!e || !gmax || !gsum || !c || !rsum || !out || !pw) {
+	if (!e || !gmax || !gsum || !c || !rsum || !out || !pw || !idx) {
 		fprintf(stderr, "out of memory\n");
 		exit(99);
 	}
@@ -179,12 +180,17 @@ static void kernel_only(const kernel_set *ks, int k, int runs, double *grad_mps,
 		c[i] = (float)(i % 97) / 97.0f;
 	for (i = 0; i < FA_CH * N; i++)
 		rsum[i] = (i % 5 == 0) ? 1.5f : 0.0f;
+	/* slot s of pixel p is the store record s * N + p (3 floats, as in
+	 * a frame store without transmits; c has room past the last) */
+	for (i = 0; i < 4 * N; i++)
+		idx[i] = (size_t)i;
 	for (i = 0; i < N; i++) {
 		rsum[FA_CH * N + i] = (float)(k + (i % 3 == 0 ? 4 : 0));
 		pw[i] = i % 3 == 0 ? 0.5f : 1.0f;
 	}
 	gj.n = N; gj.k = k; gj.stride = N; gj.e = e; gj.gmax = gmax; gj.gsum = gsum;
-	rj.n = N; rj.k = k; rj.stride = N; rj.c = c; rj.rsum = rsum; rj.count = rsum + FA_CH * N; rj.pw = pw; rj.out = out;
+	rj.n = N; rj.k = k; rj.rec = 3; rj.c = c; rj.idx = idx; rj.rsum = rsum; rj.count = rsum + FA_CH * N; rj.pw = pw;
+	rj.out = out;
 	if (runs > 32)
 		runs = 32;
 	for (r = 0; r < runs; r++) {
@@ -203,7 +209,7 @@ static void kernel_only(const kernel_set *ks, int k, int runs, double *grad_mps,
 	}
 	*grad_mps = (double)N * REPS / median(tg, runs) / 1e6;
 	*res_mps = (double)N * REPS / median(tr, runs) / 1e6;
-	free(e); free(gmax); free(gsum); free(c); free(rsum); free(out); free(pw);
+	free(e); free(gmax); free(gsum); free(c); free(rsum); free(out); free(pw); free(idx);
 }
 
 static int cpu_ok(flipaa_isa isa)

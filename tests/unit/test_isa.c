@@ -45,6 +45,20 @@ static uint16_t paint_u16(void)
 	}
 }
 
+/* n floats with the same bits, but any NaN for a NaN: the inputs have NaNs
+ * and infinities, and which NaN an operation gives back where both of its
+ * operands are NaN (or where it makes one, as 0 x inf) depends on the
+ * order of its operands, which C leaves to the compiler for + and x.  No
+ * NaN reaches a resolve in a frame (non-finite samples are left out). */
+static int same_floats(const float *a, const float *b, int n)
+{
+	int q;
+	for (q = 0; q < n; q++)
+		if (memcmp(&a[q], &b[q], sizeof a[q]) && !(isnan(a[q]) && isnan(b[q])))
+			return 0;
+	return 1;
+}
+
 static void kernel_level(const fa_kernels *ref, const fa_kernels *k)
 {
 	int n, kk, trial;
@@ -53,9 +67,11 @@ static void kernel_level(const fa_kernels *ref, const fa_kernels *k)
 			for (kk = 3; kk <= 4; kk++) {
 				uint16_t e[16 * 40];
 				uint32_t g1[40], s1[40], g2[40], s2[40];
-				float c[4 * FA_CH * 40], rs[FA_CH * 40], cnt[40], pw[40], o1[40 * FA_CH], o2[40 * FA_CH];
+				/* records of 3 or 4 floats; one float past the last */
+				float c[4 * FA_CH * 40 + 1], rs[FA_CH * 40], cnt[40], pw[40], o1[40 * 5], o2[40 * 5];
+				size_t idx[4 * 40];
 				fa_resolve_job rj;
-				int q;
+				int q, rec, indexed;
 				for (q = 0; q < 16 * 40; q++)
 					e[q] = paint_u16();
 				{
@@ -68,25 +84,33 @@ static void kernel_level(const fa_kernels *ref, const fa_kernels *k)
 						tu_failures++;
 					}
 				}
-				for (q = 0; q < 4 * FA_CH * 40; q++)
+				for (q = 0; q < 4 * FA_CH * 40 + 1; q++)
 					c[q] = paint_float();
+				/* any record, repeats too (neighbours share samples) */
+				for (q = 0; q < 4 * 40; q++)
+					idx[q] = next_u32() % (4 * 40);
 				for (q = 0; q < FA_CH * 40; q++)
 					rs[q] = paint_float();
 				for (q = 0; q < 40; q++) {
 					cnt[q] = (float)(next_u32() % 24);
 					pw[q] = (next_u32() & 1) ? 1.0f : (float)(next_u32() % 5) * 0.25f;
 				}
-				rj.n = n; rj.k = kk; rj.stride = 40; rj.c = c; rj.rsum = rs; rj.count = cnt; rj.pw = pw;
-				memset(o1, 0x5a, sizeof o1);
-				memset(o2, 0x5a, sizeof o2);
-				rj.out = o1;
-				ref->resolve(&rj);
-				rj.out = o2;
-				k->resolve(&rj);
-				if (memcmp(o1, o2, sizeof o1)) {
-					fprintf(stderr, "isa %d resolve differs: n %d k %d\n", (int)k->isa, n, kk);
-					tu_failures++;
-				}
+				for (rec = 3; rec <= 4; rec++)
+					for (indexed = 0; indexed < 2; indexed++) {
+						rj.n = n; rj.k = kk; rj.rec = rec; rj.c = c; rj.idx = indexed ? idx : NULL;
+						rj.rsum = rs; rj.count = cnt; rj.pw = pw;
+						memset(o1, 0x5a, sizeof o1);
+						memset(o2, 0x5a, sizeof o2);
+						rj.out = o1;
+						ref->resolve(&rj);
+						rj.out = o2;
+						k->resolve(&rj);
+						if (!same_floats(o1, o2, 40 * 5)) {
+							fprintf(stderr, "isa %d resolve differs: n %d k %d rec %d indexed %d\n",
+							        (int)k->isa, n, kk, rec, indexed);
+							tu_failures++;
+						}
+					}
 			}
 }
 
