@@ -341,19 +341,31 @@ flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_
 				const size_t i0 = fa_store_index(st, &r0);
 				float *ta;
 				int l, any = 0;
-				for (l = 0; l < 4; l++) {
-					fa_ref r;
-					r.cls = c;
-					r.line = 2 * lg + (l >> 1);
-					r.pos = 2 * pg + (l & 1);
-					p.valid[l] = 0;
-					p.x[l] = p.y[l] = 0.0;
-					if (r.line < l0 || r.line > l1 || r.pos < p0 || r.pos > p1)
-						continue;
-					p.valid[l] = -1;
-					idx[l] = i0 + (size_t)(l >> 1) * cr->line_step + (size_t)(l & 1) * cr->pos_step;
-					fa_sample_position(fr->cfg.primary, &r, &p.x[l], &p.y[l]);
+				/* the group lies inside the ranges: most of them */
+				const int full = 2 * lg >= l0 && 2 * lg + 1 <= l1 && 2 * pg >= p0 && 2 * pg + 1 <= p1;
+				if (full) {
+					for (l = 0; l < 4; l++) {
+						const fa_ref r = { c, 2 * lg + (l >> 1), 2 * pg + (l & 1) };
+						p.valid[l] = -1;
+						idx[l] = i0 + (size_t)(l >> 1) * cr->line_step + (size_t)(l & 1) * cr->pos_step;
+						fa_sample_position(fr->cfg.primary, &r, &p.x[l], &p.y[l]);
+					}
 					any = 1;
+				} else {
+					for (l = 0; l < 4; l++) {
+						fa_ref r;
+						r.cls = c;
+						r.line = 2 * lg + (l >> 1);
+						r.pos = 2 * pg + (l & 1);
+						p.valid[l] = 0;
+						p.x[l] = p.y[l] = 0.0;
+						if (r.line < l0 || r.line > l1 || r.pos < p0 || r.pos > p1)
+							continue;
+						p.valid[l] = -1;
+						idx[l] = i0 + (size_t)(l >> 1) * cr->line_step + (size_t)(l & 1) * cr->pos_step;
+						fa_sample_position(fr->cfg.primary, &r, &p.x[l], &p.y[l]);
+						any = 1;
+					}
 				}
 				if (!any)
 					continue;
@@ -361,6 +373,27 @@ flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_
 					return FLIPAA_ERROR_ABORTED;
 				/* another tile may have set the transmit array meanwhile */
 				ta = atomic_load_explicit(&st->t, memory_order_acquire);
+				if (full && !ta && !st->aux) {
+					/* four lanes, and nothing to do beyond their colours
+					 * where every transmit is 0 and every channel finite
+					 * (x - x is NaN for a NaN or infinite x, +0 else;
+					 * fa_nonfinite) */
+					float z = 0.0f;
+					uint32_t tbits = 0;
+					for (l = 0; l < 4; l++) {
+						const float tv = fa_packet_t(&p, l);
+						z += (p.r[l] - p.r[l]) + (p.g[l] - p.g[l]) + (p.b[l] - p.b[l]) + (tv - tv);
+						tbits |= fa_bits_of(tv);
+					}
+					if (tbits == 0 && z == z) {
+						for (l = 0; l < 4; l++) {
+							st->s[idx[l]].c[0] = p.r[l];
+							st->s[idx[l]].c[1] = p.g[l];
+							st->s[idx[l]].c[2] = p.b[l];
+						}
+						continue;
+					}
+				}
 				for (l = 0; l < 4; l++) {
 					/* idx[l] is set for valid lanes only */
 					if (!p.valid[l])
