@@ -31,24 +31,39 @@ static void encode_slot(const flipaa_frame *fr, const fa_store *st, const size_t
 {
 	size_t last = SIZE_MAX;
 	const float *ta = fa_store_tarray(st);
-	const int all_finite = fa_store_all_finite(st);
 	uint16_t v[4] = { 0, 0, 0, 0 };
+	uint16_t *e0 = e, *e1 = e + n, *e2 = e1 + n, *e3 = e2 + n;
 	uint8_t b = 0;
 	int p;
+	if (!ta && fa_store_all_finite(st)) {
+		/* the common case: no transmit array, nothing non-finite */
+		for (p = 0; p < n; p++) {
+			if (idx[p] != last) {
+				last = idx[p];
+				fa_encode_stored(fr, &st->s[last], 0.0f, v);
+			}
+			e0[p] = v[0];
+			e1[p] = v[1];
+			e2[p] = v[2];
+			e3[p] = v[3];
+		}
+		memset(sbad, 0, (size_t)n);
+		return;
+	}
 	for (p = 0; p < n; p++) {
 		if (idx[p] != last) {
 			const float t = fa_t_at(ta, idx[p]);
 			last = idx[p];
-			b = all_finite ? 0 : (uint8_t)fa_stored_bad(&st->s[last], t);
+			b = (uint8_t)fa_stored_bad(&st->s[last], t);
 			if (b)
 				memset(v, 0, sizeof v);
 			else
 				fa_encode_stored(fr, &st->s[last], t, v);
 		}
-		e[p] = v[0];
-		e[(size_t)n + p] = v[1];
-		e[(size_t)2 * n + p] = v[2];
-		e[(size_t)3 * n + p] = v[3];
+		e0[p] = v[0];
+		e1[p] = v[1];
+		e2[p] = v[2];
+		e3[p] = v[3];
 		sbad[p] = b;
 	}
 }
@@ -181,25 +196,31 @@ void fa_decide_frame(flipaa_frame *fr)
 	uint32_t above = fr->refine_above > 4u * FA_ENC_ONE ? 4u * FA_ENC_ONE : (uint32_t)fr->refine_above;
 	unsigned tb = fa_grad_bucket(above);
 	int signals = fa_signals_on(&fr->cfg), texture = (fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT) != 0;
+	/* in locals: the byte stores below may alias the frame, so the
+	 * compiler would load these again for every pixel */
+	const uint64_t refine_above = fr->refine_above;
+	const int exact_at_tb = refine_above < 4u * FA_ENC_ONE;
+	uint8_t *const decision = fr->decision;
 	for (j = win->y0; j < win->y1; j++) {
-		uint8_t *d = fr->decision + (size_t)(j - win->y0) * ww;
+		uint8_t *d = decision + (size_t)(j - win->y0) * ww;
 		for (p = 0; p < ww; p++) {
-			unsigned b = d[p];
+			const unsigned b = d[p];
 			/* bucket 0 is a largest gradient of 0 exactly */
 			const uint8_t flat = !texture && b == 0 ? FA_DECIDE_FLAT : 0;
-			if (b == tb && fr->refine_above < 4u * FA_ENC_ONE)
-				d[p] = pixel_gmax(fr, win->x0 + p, j) > fr->refine_above ? FA_DECIDE_SELF : 0;
+			uint8_t v;
+			if (b == tb && exact_at_tb)
+				v = pixel_gmax(fr, win->x0 + p, j) > refine_above ? FA_DECIDE_SELF : 0;
 			else
-				d[p] = (b == FA_BUCKET_BAD || b > tb) ? FA_DECIDE_SELF : 0;
+				v = (b == FA_BUCKET_BAD || b > tb) ? FA_DECIDE_SELF : 0;
 			if (signals) {
 				/* as fa_decide: the object signal, and whether the
 				 * colour gradient alone would have refined (counted) */
 				uint8_t sig = fa_pixel_signals(fr, &fr->store, win->x0 + p, j, NULL, NULL);
-				if (texture && !d[p] && colour_gmax(fr, win->x0 + p, j) > fr->refine_above)
+				if (texture && !v && colour_gmax(fr, win->x0 + p, j) > refine_above)
 					sig |= FA_SIG_COLOUR;
-				d[p] = fa_signals_decide(d[p], sig);
+				v = fa_signals_decide(v, sig);
 			}
-			d[p] |= flat;
+			d[p] = v | flat;
 		}
 	}
 	if (fr->cfg.flags & FLIPAA_FLAG_BLOCK2X2) {

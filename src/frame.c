@@ -388,14 +388,22 @@ flipaa_status flipaa_frame_finish_presample(flipaa_frame *frame)
 	 * pixel's gradient bucket kept for the decisions (fa_decide_frame) */
 	for (j = frame->win.y0; j < frame->win.y1; j++) {
 		uint8_t *bucket = frame->decision + (size_t)(j - frame->win.y0) * (size_t)rb->n;
+		/* in locals: the byte stores may alias the row buffer's fields */
+		const uint8_t *bad;
+		const uint32_t *gmax, *gsum;
+		int n;
 		fa_row_gradients(frame, &frame->store, frame->win.x0, j, rb);
-		for (p = 0; p < rb->n; p++) {
-			if (rb->bad[p]) {
+		bad = rb->bad;
+		gmax = rb->gmax;
+		gsum = rb->gsum;
+		n = rb->n;
+		for (p = 0; p < n; p++) {
+			if (bad[p]) {
 				bucket[p] = FA_BUCKET_BAD;
 				continue;
 			}
-			bucket[p] = fa_grad_bucket(rb->gmax[p]);
-			sum += rb->gsum[p];
+			bucket[p] = fa_grad_bucket(gmax[p]);
+			sum += gsum[p];
 			count += (uint64_t)pairs;
 		}
 	}
