@@ -57,7 +57,7 @@ static int gather_row(const flipaa_frame *fr, const fa_store *st, int x0, int j,
 	const float *ta = fa_store_tarray(st);
 	if (!ta && fa_store_all_finite(st)) {
 		/* the common case: no transmit array, nothing non-finite */
-		job->c = st->s[0].c;
+		job->c = (const float *)(const void *)st->s;
 		job->idx = idx;
 		job->rec = 3;
 		for (p = 0; p < tw; p++)
@@ -255,12 +255,13 @@ static int halo_refines(const flipaa_frame *fr, const fa_store *st, const halo_r
 	return 0;
 }
 
-/* The first column from p on (below end) that render_row's pixel loop must
- * look at when the halo test is on: it passes over a pixel that has
- * FA_DECIDE_FLAT among four FA_DECIDE_FLAT neighbours and no
- * REFINE, OBJECT or QUIET bit (nothing to count, nothing to refine), and
- * here eight such pixels are passed at a time, most of a frame's.  The
- * caller guarantees drow[p - 1] .. drow[end] readable and dup, ddown set. */
+/* With the halo test on, render_row's pixel loop passes over a pixel that
+ * has FA_DECIDE_FLAT among four FA_DECIDE_FLAT neighbours and no REFINE,
+ * OBJECT or QUIET bit (nothing to count, nothing to refine).  From column
+ * p on, this passes over such pixels eight at a time, while a whole run of
+ * eight qualifies and ends at or before `end`; returns the first column
+ * not passed.  The caller guarantees drow[p - 1] .. drow[end] readable and
+ * dup, ddown set. */
 static int skip_flat(const uint8_t *drow, const uint8_t *dup, const uint8_t *ddown, int p, int end)
 {
 	const uint64_t ones = 0x0101010101010101u;
