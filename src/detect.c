@@ -191,16 +191,15 @@ void fa_decide_frame(flipaa_frame *fr)
 {
 	const flipaa_rect *win = &fr->win;
 	int ww = win->x1 - win->x0, j, p;
-	/* the threshold's bucket: at most 4 * FA_ENC_ONE, so a larger
-	 * threshold refines no finite pixel (no bucket is above it) */
-	uint32_t above = fr->refine_above > 4u * FA_ENC_ONE ? 4u * FA_ENC_ONE : (uint32_t)fr->refine_above;
-	unsigned tb = fa_grad_bucket(above);
-	int signals = fa_signals_on(&fr->cfg), texture = (fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT) != 0;
 	/* in locals: the byte stores below may alias the frame, so the
 	 * compiler would load these again for every pixel */
 	const uint64_t refine_above = fr->refine_above;
 	const int exact_at_tb = refine_above < 4u * FA_ENC_ONE;
 	uint8_t *const decision = fr->decision;
+	/* the threshold's bucket: at most 4 * FA_ENC_ONE, so a larger
+	 * threshold refines no finite pixel (no bucket is above it) */
+	const unsigned tb = fa_grad_bucket(exact_at_tb ? (uint32_t)refine_above : 4u * FA_ENC_ONE);
+	int signals = fa_signals_on(&fr->cfg), texture = (fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT) != 0;
 	for (j = win->y0; j < win->y1; j++) {
 		uint8_t *d = decision + (size_t)(j - win->y0) * ww;
 		for (p = 0; p < ww; p++) {
