@@ -36,7 +36,10 @@ static void encode_slot(const flipaa_frame *fr, const fa_store *st, const size_t
 	uint8_t b = 0;
 	int p;
 	if (!ta && fa_store_all_finite(st)) {
-		/* the common case: no transmit array, nothing non-finite */
+		/* the common case: no transmit array, nothing non-finite; its
+		 * own loop, since in one loop the compiler evaluates the
+		 * non-finite test for every sample (15 instructions a pixel
+		 * more, stages-ir, flat) */
 		for (p = 0; p < n; p++) {
 			if (idx[p] != last) {
 				last = idx[p];

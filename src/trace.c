@@ -341,7 +341,10 @@ flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_
 				const size_t i0 = fa_store_index(st, &r0);
 				float *ta;
 				int l, any = 0;
-				/* the group lies inside the ranges: most of them */
+				/* the group lies inside the ranges: most of them.  Its
+				 * own loop, without the range test: one loop with a
+				 * `full ||` test, or a helper shared by the two, cost
+				 * 18 and 6 instructions a pixel more (stages-ir, flat) */
 				const int full = 2 * lg >= l0 && 2 * lg + 1 <= l1 && 2 * pg >= p0 && 2 * pg + 1 <= p1;
 				if (full) {
 					for (l = 0; l < 4; l++) {
