@@ -733,9 +733,6 @@ typedef struct fa_pixel {
 	int i, j;
 	int k;                          /* primary samples (3 or 4) */
 	const fa_sample *prim[4];       /* slots 0..k-1 */
-	int have_range;                 /* some primary sample is finite */
-	uint16_t lo[4], hi[4];          /* per-channel range of the finite
-	                                   primary samples' encoded values */
 	/* FLIPAA_FLAG_HALO: the neighbours' primary samples half a pixel
 	 * outside (FA_HALO_*), halo_ok[h] where the image has one */
 	fa_sample halo[4];

@@ -209,6 +209,17 @@ typedef struct fa_whole {
 	uint16_t lo[4], hi[4];  /* per-channel range of the finite samples, primaries included */
 } fa_whole;
 
+/* Widen the range of w to the finite sample s. */
+static void whole_range_add(fa_whole *w, const fa_sample *s)
+{
+	int ch;
+	for (ch = 0; ch < 4; ch++) {
+		if (!w->have_range || s->e[ch] < w->lo[ch]) w->lo[ch] = s->e[ch];
+		if (!w->have_range || s->e[ch] > w->hi[ch]) w->hi[ch] = s->e[ch];
+	}
+	w->have_range = 1;
+}
+
 /* Trace one level of pixel (i, j) with `pattern`: adds each packet's sum to
  * sum[] and the finite samples to the count and range of w. */
 static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, int i, int j,
@@ -239,11 +250,7 @@ static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, in
 				continue;
 			}
 			w->samples++;
-			for (ch = 0; ch < 4; ch++) {
-				if (!w->have_range || smp[l].e[ch] < w->lo[ch]) w->lo[ch] = smp[l].e[ch];
-				if (!w->have_range || smp[l].e[ch] > w->hi[ch]) w->hi[ch] = smp[l].e[ch];
-			}
-			w->have_range = 1;
+			whole_range_add(w, &smp[l]);
 		}
 		/* pair-wise within the packet, then into the level's sum */
 		for (ch = 0; ch < FA_CH; ch++)
@@ -288,12 +295,17 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 	fa_sample kept[16 + 16];
 	fa_edge_set edge, *es = NULL;
 	flipaa_status st;
-	int ch, nkept = 0, unweighed = 0;
+	int ch, s, nkept = 0, unweighed = 0;
 	(void)call; /* stateless */
+	/* the range starts at the finite primaries' (only this strategy reads
+	 * it, so the tile does not gather it for the others) */
 	w.samples = 0;
-	w.have_range = px->have_range;
-	memcpy(w.lo, px->lo, sizeof w.lo);
-	memcpy(w.hi, px->hi, sizeof w.hi);
+	w.have_range = 0;
+	memset(w.lo, 0, sizeof w.lo);
+	memset(w.hi, 0, sizeof w.hi);
+	for (s = 0; s < px->k; s++)
+		if (!px->prim[s]->bad)
+			whole_range_add(&w, px->prim[s]);
 	out->escalated = 0;
 	if (cfg->flags & FLIPAA_FLAG_EDGE) {
 		es = &edge;
@@ -324,7 +336,7 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 		const fa_sample *all[4 + 16 + 16];
 		fa_sample corner[4];
 		unsigned corners;
-		int n = 0, s, c;
+		int n = 0, c;
 		for (s = 0; s < px->k; s++)
 			all[n++] = px->prim[s];
 		for (s = 0; s < nkept; s++)

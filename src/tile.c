@@ -164,15 +164,12 @@ static inline void memo_expand(const flipaa_frame *fr, const fa_store *st, const
 static void gather_refined(const flipaa_frame *fr, const fa_store *st, const halo_row *hr, int x, int j, int p,
                            int tw, int k, const fa_scratch *sc, fa_pixel *px, fa_sample full[4])
 {
-	int s, ch;
+	int s;
 	px->i = x;
 	px->j = j;
 	px->k = k;
 	for (s = 0; s < k; s++)
 		memo_expand(fr, st, hr->ta, sc, sc->prim_idx[(size_t)s * tw + p], &full[s]);
-	px->have_range = 0;
-	memset(px->lo, 0, sizeof px->lo);
-	memset(px->hi, 0, sizeof px->hi);
 	for (s = 0; s < 4; s++)
 		px->prim[s] = s < k ? &full[s] : NULL;
 	memset(px->halo_ok, 0, sizeof px->halo_ok);
@@ -185,16 +182,6 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, const hal
 				memo_expand(fr, st, hr->ta, sc, at[s], &px->halo[s]);
 				px->halo_ok[s] = 1;
 			}
-	}
-	for (s = 0; s < k; s++) {
-		const fa_sample *smp = &full[s];
-		if (smp->bad)
-			continue;
-		for (ch = 0; ch < 4; ch++) {
-			if (!px->have_range || smp->e[ch] < px->lo[ch]) px->lo[ch] = smp->e[ch];
-			if (!px->have_range || smp->e[ch] > px->hi[ch]) px->hi[ch] = smp->e[ch];
-		}
-		px->have_range = 1;
 	}
 }
 
