@@ -33,16 +33,21 @@
  */
 #include "flipaa_impl.h"
 
+#include <string.h>
+
 /* Fewest samples the edge model is fitted to: the 7 of a pixel that did not
  * escalate (3 primary, 4 RGSS) fit one edge by chance on moire, where the
  * model then lost 0.44 dB (playback, checker_horizon); escalated pixels
  * have 11 or more. */
 #define FA_EDGE_MIN_SAMPLES 8
 
+#if !defined(__SSE2__)
+/* r, g and b in [0, 1] (fit_candidates' test without SSE2) */
 static int in_unit(const float c[FA_CH])
 {
 	return c[0] >= 0.0f && c[0] <= 1.0f && c[1] >= 0.0f && c[1] <= 1.0f && c[2] >= 0.0f && c[2] <= 1.0f;
 }
+#endif
 
 /* Area of the part of the unit square where nu * u + nv * v > c. */
 static double halfplane_area(double nu, double nv, double c)
@@ -95,13 +100,12 @@ static inline void track(__m128i pr, __m128i at, __m128i *hi, __m128i *ih, __m12
 }
 #endif
 
-uint32_t fa_farthest_pair(const fa_sample *s, int n, int *a, int *b)
+/* fa_farthest_pair, told whether some e[3] is not 0 (t) */
+static uint32_t farthest_pair(const fa_sample *s, int n, unsigned t, int *a, int *b)
 {
 	int32_t hi[8], lo[8];
 	int ihi[8], ilo[8], p, k, best_a = -1, best_b = -1;
 	uint32_t best = 0;
-	if (n <= 0)
-		return 0;
 #if defined(__SSE2__)
 	{
 		/* the 8 in two registers: (x + z, x - z, x + w, x - w) and the same
@@ -110,9 +114,6 @@ uint32_t fa_farthest_pair(const fa_sample *s, int n, int *a, int *b)
 		__m128i hi0 = _mm_setzero_si128(), hi1 = hi0, lo0 = hi0, lo1 = hi0, ih0 = hi0, ih1 = hi0, il0 = hi0, il1 = hi0;
 		/* lane signs of e[1] and e[2] in (x + z, x - z, y + z, y - z) */
 		const __m128i m1 = _mm_set_epi32(-1, -1, 0, 0), m2 = _mm_set_epi32(-1, 0, -1, 0);
-		unsigned t = 0;
-		for (p = 0; p < n; p++)
-			t |= s[p].e[3];
 		for (p = 0; p < n; p++) {
 			const uint16_t *e = s[p].e;
 			const __m128i at = _mm_set1_epi32(p);
@@ -155,6 +156,7 @@ uint32_t fa_farthest_pair(const fa_sample *s, int n, int *a, int *b)
 		_mm_storeu_si128((__m128i *)(void *)ilo, il0); _mm_storeu_si128((__m128i *)(void *)(ilo + 4), il1);
 	}
 #else
+	(void)t;
 	for (p = 0; p < n; p++) {
 		const uint16_t *e = s[p].e;
 		const int32_t x = (int32_t)e[0] + e[1], y = (int32_t)e[0] - e[1];
@@ -190,6 +192,66 @@ uint32_t fa_farthest_pair(const fa_sample *s, int n, int *a, int *b)
 	return best;
 }
 
+uint32_t fa_farthest_pair(const fa_sample *s, int n, int *a, int *b)
+{
+	unsigned t = 0;
+	int p;
+	if (n <= 0)
+		return 0;
+	for (p = 0; p < n; p++)
+		t |= s[p].e[3];
+	return farthest_pair(s, n, t, a, b);
+}
+
+/* What the model asks of every sample, in one pass over them: each is
+ * finite with r, g, b in [0, 1] (the levels are seen in the encoding, which
+ * clamps to [0, 1]: beyond it, HDR or negative colours, a side's colours
+ * may differ however much, and its mean is no colour of the side), and two
+ * encodings differ (all alike: no pair to split them, as farthest_pair
+ * would find; on the 16-pixel checker nearly half the escalated pixels,
+ * halo-refined beside an edge on their border).  *t gets the OR of the
+ * e[3], farthest_pair's choice of projections. */
+static int fit_candidates(const fa_edge_set *es, unsigned *t)
+{
+	const int n = es->n;
+	uint64_t e0, differ = 0;
+	unsigned tr = 0, bad = 0;
+	int p, unit;
+	memcpy(&e0, es->s[0].e, sizeof e0);
+#if defined(__SSE2__)
+	{
+		/* c >= 0 and c <= 1 per lane (false for NaN) in one AND of all
+		 * samples; lane 3 (transmit) is left out of the test */
+		const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+		__m128 ok = _mm_castsi128_ps(_mm_set1_epi32(-1));
+		for (p = 0; p < n; p++) {
+			const fa_sample *s = &es->s[p];
+			const __m128 c = _mm_loadu_ps(s->c);
+			uint64_t e;
+			memcpy(&e, s->e, sizeof e);
+			ok = _mm_and_ps(ok, _mm_and_ps(_mm_cmpge_ps(c, zero), _mm_cmple_ps(c, one)));
+			bad |= s->bad;
+			differ |= e ^ e0;
+			tr |= s->e[3];
+		}
+		unit = (_mm_movemask_ps(ok) & 7) == 7;
+	}
+#else
+	unit = 1;
+	for (p = 0; p < n; p++) {
+		const fa_sample *s = &es->s[p];
+		uint64_t e;
+		memcpy(&e, s->e, sizeof e);
+		unit &= in_unit(s->c);
+		bad |= s->bad;
+		differ |= e ^ e0;
+		tr |= s->e[3];
+	}
+#endif
+	*t = tr;
+	return unit && !bad && differ != 0;
+}
+
 int fa_edge_resolve(const fa_edge_set *es, float out[FA_CH])
 {
 	const int n = es->n;
@@ -199,16 +261,12 @@ int fa_edge_resolve(const fa_edge_set *es, float out[FA_CH])
 	double m[3][3], r[3], det, nu, nv, lo_a = 0, hi_b = 0, cov;
 	double ca[FA_CH] = { 0, 0, 0, 0 }, cb[FA_CH] = { 0, 0, 0, 0 };
 	int have_a = 0, have_b = 0, inner[2] = { 0, 0 };
+	unsigned t;
 	if (n < FA_EDGE_MIN_SAMPLES)
 		return 0;
-	for (p = 0; p < n; p++) {
-		/* the levels are seen in the encoding, which clamps to [0, 1]:
-		 * beyond it (HDR, negative colours) a side's colours may differ
-		 * however much, and its mean is no colour of the side */
-		if (es->s[p].bad || !in_unit(es->s[p].c))
-			return 0;
-	}
-	if (fa_farthest_pair(es->s, n, &a, &b) == 0)
+	if (!fit_candidates(es, &t))
+		return 0;
+	if (farthest_pair(es->s, n, t, &a, &b) == 0)
 		return 0;
 	/* 1. two levels */
 	for (ch = 0; ch < 4; ch++) {
