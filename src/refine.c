@@ -390,22 +390,15 @@ typedef struct fa_quad_sums {
 } fa_quad_sums;
 
 /* The quadrants that need escalation: those crossed by a pair of nearby
- * samples (primary prim[0..k-1], first level first[0..nfirst-1]) that
- * differ by more than the escalation threshold. */
+ * samples (all[0..n-1]: the primaries, then the first level, slot by slot)
+ * that differ by more than the escalation threshold. */
 static unsigned quadrants_to_escalate(const flipaa_frame *fr, const fa_qlayout *lay, const fa_pixel *px,
-                                      const fa_sample *first, int nfirst)
+                                      const fa_sample *const *all, int n)
 {
-	const fa_sample *const *prim = px->prim;
-	const int k = px->k;
-	const fa_sample *all[FA_QSLOTS];
 	unsigned esc = 0;
-	int s, p;
-	for (s = 0; s < k; s++)
-		all[s] = prim[s];
-	for (s = 0; s < nfirst; s++)
-		all[k + s] = &first[s];
+	int p;
 	/* FLIPAA_FLAG_NOISE: samples that do not fit one edge escalate nowhere */
-	if ((fr->cfg.flags & FLIPAA_FLAG_NOISE) && fa_noise_like(all, k + nfirst))
+	if ((fr->cfg.flags & FLIPAA_FLAG_NOISE) && fa_noise_like(all, n))
 		return 0;
 	for (p = 0; p < lay->npairs; p++) {
 		const fa_sample *a = all[lay->pair[p].a], *b = all[lay->pair[p].b];
@@ -424,18 +417,18 @@ static unsigned quadrants_to_escalate(const flipaa_frame *fr, const fa_qlayout *
 }
 
 /* Trace the points of `pattern` whose quadrant (quad[s]) is in `quadrants`
- * and add the finite ones to qs; level 1 also keeps every traced sample in
- * keep[s] (may be NULL).  Returns the number of points of the pattern. */
+ * into keep[s], add the finite ones to qs and append each traced one to
+ * all[*nall] (the pixel's samples in tracing order, as the escalation and
+ * the corner tests read them). */
 static flipaa_status quadrant_level(const flipaa_frame *fr, const fa_tracer *tr, int i, int j,
                                     flipaa_refine pattern, int level, const uint8_t *quad,
                                     unsigned quadrants, fa_sample *keep, fa_quad_sums *qs,
-                                    int *npoints, fa_edge_set *es)
+                                    const fa_sample **all, int *nall, fa_edge_set *es)
 {
 	const double *u, *v;
 	double stratum;
 	int pick[16], npick = 0, n, s, l, ch, base;
 	n = fa_refine_points(pattern, i, j, &u, &v, &stratum);
-	*npoints = n;
 	for (s = 0; s < n; s++)
 		if ((quadrants >> quad[s]) & 1u)
 			pick[npick++] = s;
@@ -452,11 +445,12 @@ static flipaa_status quadrant_level(const flipaa_frame *fr, const fa_tracer *tr,
 		if (fa_trace_packet(tr, &p, rays_kind(level)))
 			return FLIPAA_ERROR_ABORTED;
 		for (l = 0; l < 4 && base + l < npick; l++) {
-			fa_sample tmp, *smp;
+			fa_sample *smp;
 			int q;
 			s = pick[base + l];
-			smp = keep ? &keep[s] : &tmp;
+			smp = &keep[s];
 			fa_fill_sample(fr, smp, &p, l);
+			all[(*nall)++] = smp;
 			if (es)
 				edge_add(es, i, j, &p, l, smp);
 			if (smp->bad) {
@@ -505,12 +499,16 @@ static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *t
 	const flipaa_config *cfg = &fr->cfg;
 	const fa_qlayout *lay = &fr->quad[(px->i & 1) | ((px->j & 1) << 1)];
 	fa_sample first[16], second[16];
+	/* every sample of the pixel so far: the primaries, then as traced */
+	const fa_sample *all[4 + 16 + 16];
 	fa_edge_set edge, *es = NULL;
 	fa_quad_sums qs;
 	flipaa_status st;
 	unsigned esc = 0;
-	int nfirst, nsecond = 0;
+	int nall = 0, s;
 	(void)call; /* stateless */
+	for (s = 0; s < px->k; s++)
+		all[nall++] = px->prim[s];
 	memset(&qs, 0, sizeof qs);
 	out->escalated = 0;
 	if (cfg->flags & FLIPAA_FLAG_EDGE) {
@@ -518,32 +516,25 @@ static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *t
 		edge_primaries(fr, px, es);
 	}
 	st = quadrant_level(fr, tr, px->i, px->j, cfg->refine, 1, lay->quad1, FA_QUADRANTS_ALL,
-	                    first, &qs, &nfirst, es);
+	                    first, &qs, all, &nall, es);
 	if (st != FLIPAA_OK)
 		return st;
 	if (cfg->escalate != FLIPAA_REFINE_NONE) {
-		esc = quadrants_to_escalate(fr, lay, px, first, nfirst);
+		/* all[] holds the primaries and the whole first level here */
+		esc = quadrants_to_escalate(fr, lay, px, all, nall);
 		if (esc) {
 			out->escalated = 1;
 			st = quadrant_level(fr, tr, px->i, px->j, cfg->escalate, 2, lay->quad2, esc,
-			                    second, &qs, &nsecond, es);
+			                    second, &qs, all, &nall, es);
 			if (st != FLIPAA_OK)
 				return st;
 		}
 	}
 	if (fa_halo_on(cfg)) {
-		const fa_sample *all[4 + 16 + 16];
 		fa_sample corner[4];
 		unsigned corners;
-		int n = 0, s, c, ch;
-		for (s = 0; s < px->k; s++)
-			all[n++] = px->prim[s];
-		for (s = 0; s < nfirst; s++)
-			all[n++] = &first[s];
-		for (s = 0; s < nsecond; s++)
-			if ((esc >> lay->quad2[s]) & 1u)
-				all[n++] = &second[s];
-		st = look_in_corners(fr, tr, px, lay, all, n, &corners, corner, es);
+		int c, ch;
+		st = look_in_corners(fr, tr, px, lay, all, nall, &corners, corner, es);
 		if (st != FLIPAA_OK)
 			return st;
 		/* a corner sample counts in its corner's quadrant */
