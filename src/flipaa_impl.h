@@ -825,4 +825,50 @@ static inline void fa_fill_sample(const flipaa_frame *fr, fa_sample *s, const fa
 	fa_sample_encode(fr, s);
 }
 
+/* fa_fill_sample of lanes 0..n-1 of a traced packet into *s[0..n-1]: the
+ * transmits (fa_packet_t) and the non-finite tests (fa_nonfinite) of the
+ * four lanes in four-lane arithmetic, the same operations in the same
+ * order, so the same bits.  For the refinement's packets of four lanes (a
+ * corner packet, often of one lane, keeps fa_fill_sample: this measured
+ * dearer there). */
+static inline void fa_fill_packet(const flipaa_frame *fr, const fa_packet *p, int n, fa_sample *const s[4])
+{
+	unsigned bad = 0;
+	int l;
+#if defined(__SSE2__)
+	{
+		__m128 r = _mm_loadu_ps(p->r), g = _mm_loadu_ps(p->g), b = _mm_loadu_ps(p->b);
+		const __m128 f = _mm_loadu_ps(p->f);
+		__m128 t = _mm_add_ps(_mm_loadu_ps(p->t), _mm_sub_ps(f, f));
+		const __m128 z = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_sub_ps(r, r), _mm_sub_ps(g, g)), _mm_sub_ps(b, b)),
+		                            _mm_sub_ps(t, t));
+		bad = (unsigned)_mm_movemask_ps(_mm_cmpunord_ps(z, z));
+		/* lanes into records: r, g, b, t of lane l in row l */
+		_MM_TRANSPOSE4_PS(r, g, b, t);
+		_mm_storeu_ps(s[0]->c, r);
+		if (n > 1)
+			_mm_storeu_ps(s[1]->c, g);
+		if (n > 2)
+			_mm_storeu_ps(s[2]->c, b);
+		if (n > 3)
+			_mm_storeu_ps(s[3]->c, t);
+	}
+#else
+	for (l = 0; l < n; l++) {
+		s[l]->c[0] = p->r[l];
+		s[l]->c[1] = p->g[l];
+		s[l]->c[2] = p->b[l];
+		s[l]->c[FA_CH_TRANSMIT] = fa_packet_t(p, l);
+		bad |= (unsigned)fa_nonfinite(s[l]->c[0], s[l]->c[1], s[l]->c[2], s[l]->c[3]) << l;
+	}
+#endif
+	for (l = 0; l < n; l++) {
+		s[l]->bad = (uint8_t)((bad >> l) & 1u);
+		if (s[l]->bad)
+			s[l]->e[0] = s[l]->e[1] = s[l]->e[2] = s[l]->e[3] = 0;
+		else
+			fa_encode_colour(fr, s[l]->c, s[l]->e);
+	}
+}
+
 #endif /* FLIPAA_IMPL_H */

@@ -232,13 +232,14 @@ static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, in
 	for (base = 0; base < n; base += 4) {
 		fa_packet p;
 		fa_sample smp[4];
+		fa_sample *const dst[4] = { &smp[0], &smp[1], &smp[2], &smp[3] };
 		float lane[4][FA_CH];
 		for (l = 0; l < 4; l++)
 			set_refine_lane(fr, &p, l, i, j, level, base + l, u, v, stratum);
 		if (fa_trace_packet(tr, &p, rays_kind(level)))
 			return FLIPAA_ERROR_ABORTED;
+		fa_fill_packet(fr, &p, 4, dst);
 		for (l = 0; l < 4; l++) {
-			fa_fill_sample(fr, &smp[l], &p, l);
 			if (keep)
 				keep[(*nkeep)++] = smp[l];
 			if (es)
@@ -434,6 +435,8 @@ static flipaa_status quadrant_level(const flipaa_frame *fr, const fa_tracer *tr,
 			pick[npick++] = s;
 	for (base = 0; base < npick; base += 4) {
 		fa_packet p;
+		fa_sample *dst[4];
+		int nl;
 		for (l = 0; l < 4; l++) {
 			if (base + l < npick) {
 				set_refine_lane(fr, &p, l, i, j, level, pick[base + l], u, v, stratum);
@@ -444,12 +447,14 @@ static flipaa_status quadrant_level(const flipaa_frame *fr, const fa_tracer *tr,
 		}
 		if (fa_trace_packet(tr, &p, rays_kind(level)))
 			return FLIPAA_ERROR_ABORTED;
-		for (l = 0; l < 4 && base + l < npick; l++) {
-			fa_sample *smp;
+		nl = fa_imin(4, npick - base);
+		for (l = 0; l < nl; l++)
+			dst[l] = &keep[pick[base + l]];
+		fa_fill_packet(fr, &p, nl, dst);
+		for (l = 0; l < nl; l++) {
+			fa_sample *smp = dst[l];
 			int q;
 			s = pick[base + l];
-			smp = &keep[s];
-			fa_fill_sample(fr, smp, &p, l);
 			all[(*nall)++] = smp;
 			if (es)
 				edge_add(es, i, j, &p, l, smp);
