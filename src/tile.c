@@ -145,12 +145,20 @@ static inline const uint16_t *memo_encode(const flipaa_frame *fr, const fa_store
 	return m->e;
 }
 
-/* fa_expand_sample of store sample idx, its encoding through the memo. */
-static inline void memo_expand(const flipaa_frame *fr, const fa_store *st, const float *ta, const fa_scratch *sc,
-                               size_t idx, fa_sample *s)
+/* fa_expand_sample of store sample idx, its encoding through the memo;
+ * plain (halo_row): no transmit array and every sample finite, so the
+ * transmit is 0 and the sample finite without looking. */
+static inline void memo_expand(const flipaa_frame *fr, const fa_store *st, const float *ta, int plain,
+                               const fa_scratch *sc, size_t idx, fa_sample *s)
 {
 	const fa_stored *smp = &st->s[idx];
 	memcpy(s->c, smp->c, sizeof smp->c);
+	if (plain) {
+		s->c[FA_CH_TRANSMIT] = 0.0f;
+		s->bad = 0;
+		memcpy(s->e, memo_encode(fr, st, ta, sc, idx), sizeof s->e);
+		return;
+	}
 	s->c[FA_CH_TRANSMIT] = fa_t_at(ta, idx);
 	s->bad = (uint8_t)fa_stored_bad(smp, s->c[FA_CH_TRANSMIT]);
 	if (s->bad)
@@ -169,7 +177,7 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, const hal
 	px->j = j;
 	px->k = k;
 	for (s = 0; s < k; s++)
-		memo_expand(fr, st, hr->ta, sc, sc->prim_idx[(size_t)s * tw + p], &full[s]);
+		memo_expand(fr, st, hr->ta, hr->plain, sc, sc->prim_idx[(size_t)s * tw + p], &full[s]);
 	for (s = 0; s < 4; s++)
 		px->prim[s] = s < k ? &full[s] : NULL;
 	memset(px->halo_ok, 0, sizeof px->halo_ok);
@@ -179,7 +187,7 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, const hal
 		halo_indices(hr, sc->prim_idx, tw, p, x, at, ok);
 		for (s = 0; s < 4; s++)
 			if (ok[s]) {
-				memo_expand(fr, st, hr->ta, sc, at[s], &px->halo[s]);
+				memo_expand(fr, st, hr->ta, hr->plain, sc, at[s], &px->halo[s]);
 				px->halo_ok[s] = 1;
 			}
 	}
