@@ -687,19 +687,22 @@ void fa_noise_blocks(const flipaa_frame *fr, const fa_store *st, const flipaa_re
 
 /* ---- resolve_edge.c: edge-directed reconstruction (FLIPAA_FLAG_EDGE) ---- */
 #define FA_EDGE_MAX (4 + 16 + 16)
-/* The samples of one refined pixel with their positions (u, v) in it. */
+/* The samples of one refined pixel with their positions (u, v) in it: s[p]
+ * points at the strategy's own record of the sample (a pointer, not a
+ * copy: the records outlive the resolve, and the copies cost more than
+ * the resolve's reads through the pointers). */
 typedef struct fa_edge_set {
 	int n;
 	double u[FA_EDGE_MAX], v[FA_EDGE_MAX];
-	fa_sample s[FA_EDGE_MAX];
+	const fa_sample *s[FA_EDGE_MAX];
 } fa_edge_set;
 /* If the samples fit one straight edge, the pixel's colour from the edge's
  * coverage into out and 1; else 0 (keep the box filter). */
 int fa_edge_resolve(const fa_edge_set *es, float out[FA_CH]);
-/* The most different pair of encodings e[0..n-1] (fa_gradient), the first
+/* The most different pair of encodings s[0..n-1]->e (fa_gradient), the first
  * in (a, b) order at a tie, a < b: the pair that the search of every pair
  * finds.  Returns their gradient; 0 (a and b untouched) if all are equal. */
-uint32_t fa_farthest_pair(const fa_sample *s, int n, int *a, int *b);
+uint32_t fa_farthest_pair(const fa_sample *const *s, int n, int *a, int *b);
 
 /* ---- signals.c: first-hit signals (FLIPAA_FLAGS_SIGNALS) ---------------- */
 #define FA_SIG_OBJECT 0x1u   /* two of the pixel's primary samples hit different objects */

@@ -68,7 +68,7 @@ static void edge_primaries(const flipaa_frame *fr, const fa_pixel *px, fa_edge_s
 	for (s = 0; s < px->k; s++) {
 		es->u[s] = fr->prim_u[par][s];
 		es->v[s] = fr->prim_v[par][s];
-		es->s[s] = *px->prim[s];
+		es->s[s] = px->prim[s];
 	}
 	es->n = px->k;
 }
@@ -79,7 +79,7 @@ static void edge_add(fa_edge_set *es, int i, int j, const fa_packet *p, int l, c
 		return;
 	es->u[es->n] = p->x[l] - (i - 0.5);
 	es->v[es->n] = p->y[l] - (j - 0.5);
-	es->s[es->n] = *smp;
+	es->s[es->n] = smp;
 	es->n++;
 }
 
@@ -221,7 +221,9 @@ static void whole_range_add(fa_whole *w, const fa_sample *s)
 }
 
 /* Trace one level of pixel (i, j) with `pattern`: adds each packet's sum to
- * sum[] and the finite samples to the count and range of w. */
+ * sum[] and the finite samples to the count and range of w; keep (may be
+ * NULL, not when es is not: the edge set points at the records) gets every
+ * traced sample at keep[*nkeep ..]. */
 static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, int i, int j,
                                  flipaa_refine pattern, int level, float sum[FA_CH], fa_whole *w,
                                  fa_sample *keep, int *nkeep, fa_edge_set *es)
@@ -231,7 +233,7 @@ static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, in
 	int n = fa_refine_points(pattern, i, j, &u, &v, &stratum), base, l, ch;
 	for (base = 0; base < n; base += 4) {
 		fa_packet p;
-		fa_sample smp[4];
+		fa_sample local[4], *const smp = keep ? keep + *nkeep : local;
 		fa_sample *const dst[4] = { &smp[0], &smp[1], &smp[2], &smp[3] };
 		float lane[4][FA_CH];
 		for (l = 0; l < 4; l++)
@@ -239,9 +241,9 @@ static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, in
 		if (fa_trace_packet(tr, &p, rays_kind(level)))
 			return FLIPAA_ERROR_ABORTED;
 		fa_fill_packet(fr, &p, 4, dst);
+		if (keep)
+			*nkeep += 4;
 		for (l = 0; l < 4; l++) {
-			if (keep)
-				keep[(*nkeep)++] = smp[l];
 			if (es)
 				edge_add(es, i, j, &p, l, &smp[l]);
 			for (ch = 0; ch < FA_CH; ch++)
@@ -293,7 +295,9 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 	const flipaa_config *cfg = &fr->cfg;
 	float first[FA_CH] = { 0, 0, 0, 0 }, second[FA_CH] = { 0, 0, 0, 0 };
 	fa_whole w;
-	fa_sample kept[16 + 16];
+	/* the traced samples, where something reads them after their packet:
+	 * the noise test, the halo, the edge set (which points at them) */
+	fa_sample kept[16 + 16], corner[4];
 	fa_edge_set edge, *es = NULL;
 	flipaa_status st;
 	int ch, s, nkept = 0, unweighed = 0;
@@ -313,7 +317,7 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 		edge_primaries(fr, px, es);
 	}
 	st = whole_level(fr, tr, px->i, px->j, cfg->refine, 1, first, &w,
-	                 ((cfg->flags & FLIPAA_FLAG_NOISE) || fa_halo_on(cfg)) ? kept : NULL, &nkept, es);
+	                 ((cfg->flags & FLIPAA_FLAG_NOISE) || fa_halo_on(cfg) || es) ? kept : NULL, &nkept, es);
 	if (st != FLIPAA_OK)
 		return st;
 	/* escalate when the range of the samples so far (the gradient between
@@ -328,14 +332,13 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 	     (!px->by_halo && halo_whole(fr, px, kept, nkept))) &&
 	    !((cfg->flags & FLIPAA_FLAG_NOISE) && nkept > 0 && noise_like_pixel(px, kept, nkept))) {
 		st = whole_level(fr, tr, px->i, px->j, cfg->escalate, 2, second, &w,
-		                 fa_halo_on(cfg) ? kept : NULL, &nkept, es);
+		                 (fa_halo_on(cfg) || es) ? kept : NULL, &nkept, es);
 		if (st != FLIPAA_OK)
 			return st;
 		out->escalated = 1;
 	}
 	if (fa_halo_on(cfg)) {
 		const fa_sample *all[4 + 16 + 16];
-		fa_sample corner[4];
 		unsigned corners;
 		int n = 0, c;
 		for (s = 0; s < px->k; s++)
@@ -503,7 +506,8 @@ static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *t
 {
 	const flipaa_config *cfg = &fr->cfg;
 	const fa_qlayout *lay = &fr->quad[(px->i & 1) | ((px->j & 1) << 1)];
-	fa_sample first[16], second[16];
+	/* the traced samples (the edge set points at them) */
+	fa_sample first[16], second[16], corner[4];
 	/* every sample of the pixel so far: the primaries, then as traced */
 	const fa_sample *all[4 + 16 + 16];
 	fa_edge_set edge, *es = NULL;
@@ -536,7 +540,6 @@ static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *t
 		}
 	}
 	if (fa_halo_on(cfg)) {
-		fa_sample corner[4];
 		unsigned corners;
 		int c, ch;
 		st = look_in_corners(fr, tr, px, lay, all, nall, &corners, corner, es);

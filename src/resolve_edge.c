@@ -101,7 +101,7 @@ static inline void track(__m128i pr, __m128i at, __m128i *hi, __m128i *ih, __m12
 #endif
 
 /* fa_farthest_pair, told whether some e[3] is not 0 (t) */
-static uint32_t farthest_pair(const fa_sample *s, int n, unsigned t, int *a, int *b)
+static uint32_t farthest_pair(const fa_sample *const *s, int n, unsigned t, int *a, int *b)
 {
 	int32_t hi[8], lo[8];
 	int ihi[8], ilo[8], p, k, best_a = -1, best_b = -1;
@@ -115,7 +115,7 @@ static uint32_t farthest_pair(const fa_sample *s, int n, unsigned t, int *a, int
 		/* lane signs of e[1] and e[2] in (x + z, x - z, y + z, y - z) */
 		const __m128i m1 = _mm_set_epi32(-1, -1, 0, 0), m2 = _mm_set_epi32(-1, 0, -1, 0);
 		for (p = 0; p < n; p++) {
-			const uint16_t *e = s[p].e;
+			const uint16_t *e = s[p]->e;
 			const __m128i at = _mm_set1_epi32(p);
 			__m128i pr0, pr1 = hi1;
 			if (t) {
@@ -158,7 +158,7 @@ static uint32_t farthest_pair(const fa_sample *s, int n, unsigned t, int *a, int
 #else
 	(void)t;
 	for (p = 0; p < n; p++) {
-		const uint16_t *e = s[p].e;
+		const uint16_t *e = s[p]->e;
 		const int32_t x = (int32_t)e[0] + e[1], y = (int32_t)e[0] - e[1];
 		const int32_t z = (int32_t)e[2] + e[3], w = (int32_t)e[2] - e[3];
 		const int32_t pr[8] = { x + z, x - z, x + w, x - w, y + z, y - z, y + w, y - w };
@@ -192,14 +192,14 @@ static uint32_t farthest_pair(const fa_sample *s, int n, unsigned t, int *a, int
 	return best;
 }
 
-uint32_t fa_farthest_pair(const fa_sample *s, int n, int *a, int *b)
+uint32_t fa_farthest_pair(const fa_sample *const *s, int n, int *a, int *b)
 {
 	unsigned t = 0;
 	int p;
 	if (n <= 0)
 		return 0;
 	for (p = 0; p < n; p++)
-		t |= s[p].e[3];
+		t |= s[p]->e[3];
 	return farthest_pair(s, n, t, a, b);
 }
 
@@ -217,7 +217,7 @@ static int fit_candidates(const fa_edge_set *es, unsigned *t)
 	uint64_t e0, differ = 0;
 	unsigned tr = 0, bad = 0;
 	int p, unit;
-	memcpy(&e0, es->s[0].e, sizeof e0);
+	memcpy(&e0, es->s[0]->e, sizeof e0);
 #if defined(__SSE2__)
 	{
 		/* c >= 0 and c <= 1 per lane (false for NaN) in one AND of all
@@ -225,7 +225,7 @@ static int fit_candidates(const fa_edge_set *es, unsigned *t)
 		const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
 		__m128 ok = _mm_castsi128_ps(_mm_set1_epi32(-1));
 		for (p = 0; p < n; p++) {
-			const fa_sample *s = &es->s[p];
+			const fa_sample *s = es->s[p];
 			const __m128 c = _mm_loadu_ps(s->c);
 			uint64_t e;
 			memcpy(&e, s->e, sizeof e);
@@ -239,7 +239,7 @@ static int fit_candidates(const fa_edge_set *es, unsigned *t)
 #else
 	unit = 1;
 	for (p = 0; p < n; p++) {
-		const fa_sample *s = &es->s[p];
+		const fa_sample *s = es->s[p];
 		uint64_t e;
 		memcpy(&e, s->e, sizeof e);
 		unit &= in_unit(s->c);
@@ -270,13 +270,13 @@ int fa_edge_resolve(const fa_edge_set *es, float out[FA_CH])
 		return 0;
 	/* 1. two levels */
 	for (ch = 0; ch < 4; ch++) {
-		v[ch] = (int64_t)es->s[a].e[ch] - (int64_t)es->s[b].e[ch];
+		v[ch] = (int64_t)es->s[a]->e[ch] - (int64_t)es->s[b]->e[ch];
 		d += v[ch] * v[ch];
 	}
 	for (p = 0; p < n; p++) {
 		int64_t t = 0;
 		for (ch = 0; ch < 4; ch++)
-			t += ((int64_t)es->s[p].e[ch] - (int64_t)es->s[b].e[ch]) * v[ch];
+			t += ((int64_t)es->s[p]->e[ch] - (int64_t)es->s[b]->e[ch]) * v[ch];
 		if (4 * t > d && 4 * t < 3 * d)
 			return 0;
 		side[p] = 2 * t > d ? 1.0 : -1.0;
@@ -319,13 +319,13 @@ int fa_edge_resolve(const fa_edge_set *es, float out[FA_CH])
 				lo_a = t;
 			have_a = 1;
 			for (ch = 0; ch < FA_CH; ch++)
-				ca[ch] += es->s[p].c[ch];
+				ca[ch] += es->s[p]->c[ch];
 		} else {
 			if (!have_b || t > hi_b)
 				hi_b = t;
 			have_b = 1;
 			for (ch = 0; ch < FA_CH; ch++)
-				cb[ch] += es->s[p].c[ch];
+				cb[ch] += es->s[p]->c[ch];
 		}
 	}
 	if (!have_a || !have_b || !(lo_a > hi_b))

@@ -193,7 +193,10 @@ static void pair_gradient(void)
 static void farthest_pair(void)
 {
 	fa_sample s[FA_EDGE_MAX];
-	int trial, wrong = 0;
+	const fa_sample *ps[FA_EDGE_MAX];   /* what fa_farthest_pair reads: s[p] */
+	int trial, wrong = 0, i;
+	for (i = 0; i < FA_EDGE_MAX; i++)
+		ps[i] = &s[i];
 	for (trial = 0; trial < 200000; trial++) {
 		const int n = (int)(next_u32() % (FA_EDGE_MAX + 1)), mode = trial % 3;
 		int p, q, ch, a = -1, b = -1, fa = -7, fb = -7;
@@ -213,7 +216,7 @@ static void farthest_pair(void)
 					a = p;
 					b = q;
 				}
-		g = fa_farthest_pair(s, n, &fa, &fb);
+		g = fa_farthest_pair(ps, n, &fa, &fb);
 		if ((g != best || (best > 0 && (fa != a || fb != b)) || (best == 0 && (fa != -7 || fb != -7))) &&
 		    wrong++ < 5)
 			fprintf(stderr, "n %d: farthest pair %d %d (%u), every pair %d %d (%u)\n", n, fa, fb, g, a, b, best);
