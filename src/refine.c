@@ -41,21 +41,29 @@
  * jitter is for: it breaks up the regular pattern's aliasing. */
 #define FA_JITTER_SPAN 0.5
 
-/* Put refinement point s (u[s], v[s]) of pixel (i, j) at this level into
- * lane l of p, jittered by the sample's own hash (so the position does not
- * depend on which other samples share the packet). */
-static inline void set_refine_lane(const flipaa_frame *fr, fa_packet *p, int l, int i, int j,
-                                   int level, int s, const double *u, const double *v, double stratum)
+/* How far the jitter moves a point of a pattern whose strata are `stratum`
+ * px wide (set_refine_lane): 0 without jitter.  Taken once per level, as
+ * set_refine_lane's stores to the packet would reload the configuration. */
+static inline double jitter_span(const flipaa_frame *fr, double stratum)
 {
-	double du = 0.0, dv = 0.0;
-	if (fr->cfg.jitter > 0.0) {
-		const double span = fr->cfg.jitter * FA_JITTER_SPAN * stratum;
-		du = span * (fa_jitter_hash(i, j, level, s, 0) - 0.5);
-		dv = span * (fa_jitter_hash(i, j, level, s, 1) - 0.5);
-	}
+	return fr->cfg.jitter > 0.0 ? fr->cfg.jitter * FA_JITTER_SPAN * stratum : 0.0;
+}
+
+/* Put refinement point s (u[s], v[s]) of pixel (i, j) at this level into
+ * lane l of p, jittered by span (jitter_span) times the sample's own hash
+ * (so the position does not depend on which other samples share the
+ * packet).  Without jitter nothing is added: i - 0.5 + u[s] is never -0,
+ * so adding 0 would change no bit. */
+static inline void set_refine_lane(fa_packet *p, int l, int i, int j, int level, int s, const double *u,
+                                   const double *v, double span)
+{
 	p->valid[l] = -1;
-	p->x[l] = i - 0.5 + u[s] + du;
-	p->y[l] = j - 0.5 + v[s] + dv;
+	p->x[l] = i - 0.5 + u[s];
+	p->y[l] = j - 0.5 + v[s];
+	if (span > 0.0) {
+		p->x[l] = p->x[l] + span * (fa_jitter_hash(i, j, level, s, 0) - 0.5);
+		p->y[l] = p->y[l] + span * (fa_jitter_hash(i, j, level, s, 1) - 0.5);
+	}
 }
 
 /* FLIPAA_FLAG_EDGE: collect a refined pixel's samples with their positions
@@ -166,6 +174,7 @@ static flipaa_status look_in_corners(const flipaa_frame *fr, const fa_tracer *tr
                                      unsigned *corners, fa_sample smp[4], fa_edge_set *es)
 {
 	fa_packet p;
+	const double span = jitter_span(fr, FA_CORNER_CELL);
 	int at[4], c, l, n = 0;
 	*corners = halo_corners(fr, lay, px, all, nall);
 	if (!*corners)
@@ -175,7 +184,7 @@ static flipaa_status look_in_corners(const flipaa_frame *fr, const fa_tracer *tr
 			at[n++] = c;
 	for (l = 0; l < 4; l++) {
 		if (l < n) {
-			set_refine_lane(fr, &p, l, px->i, px->j, 3, at[l], corner_u, corner_v, FA_CORNER_CELL);
+			set_refine_lane(&p, l, px->i, px->j, 3, at[l], corner_u, corner_v, span);
 		} else {
 			p.valid[l] = 0;
 			p.x[l] = p.y[l] = 0.0;
@@ -231,13 +240,14 @@ static flipaa_status whole_level(const flipaa_frame *fr, const fa_tracer *tr, in
 	const double *u, *v;
 	double stratum;
 	int n = fa_refine_points(pattern, i, j, &u, &v, &stratum), base, l, ch;
+	const double span = jitter_span(fr, stratum);
 	for (base = 0; base < n; base += 4) {
 		fa_packet p;
 		fa_sample local[4], *const smp = keep ? keep + *nkeep : local;
 		fa_sample *const dst[4] = { &smp[0], &smp[1], &smp[2], &smp[3] };
 		float lane[4][FA_CH];
 		for (l = 0; l < 4; l++)
-			set_refine_lane(fr, &p, l, i, j, level, base + l, u, v, stratum);
+			set_refine_lane(&p, l, i, j, level, base + l, u, v, span);
 		if (fa_trace_packet(tr, &p, rays_kind(level)))
 			return FLIPAA_ERROR_ABORTED;
 		fa_fill_packet(fr, &p, 4, dst);
@@ -430,9 +440,12 @@ static flipaa_status quadrant_level(const flipaa_frame *fr, const fa_tracer *tr,
                                     const fa_sample **all, int *nall, fa_edge_set *es)
 {
 	const double *u, *v;
-	double stratum;
-	int pick[16], npick = 0, n, s, l, ch, base;
+	double stratum, span;
+	/* the counts in locals, stored once: through the pointers every store
+	 * to a sample would reload them */
+	int pick[16], npick = 0, n, s, l, ch, base, na = *nall, finite = 0;
 	n = fa_refine_points(pattern, i, j, &u, &v, &stratum);
+	span = jitter_span(fr, stratum);
 	for (s = 0; s < n; s++)
 		if ((quadrants >> quad[s]) & 1u)
 			pick[npick++] = s;
@@ -442,7 +455,7 @@ static flipaa_status quadrant_level(const flipaa_frame *fr, const fa_tracer *tr,
 		int nl;
 		for (l = 0; l < 4; l++) {
 			if (base + l < npick) {
-				set_refine_lane(fr, &p, l, i, j, level, pick[base + l], u, v, stratum);
+				set_refine_lane(&p, l, i, j, level, pick[base + l], u, v, span);
 			} else {
 				p.valid[l] = 0;
 				p.x[l] = p.y[l] = 0.0;
@@ -458,7 +471,7 @@ static flipaa_status quadrant_level(const flipaa_frame *fr, const fa_tracer *tr,
 			fa_sample *smp = dst[l];
 			int q;
 			s = pick[base + l];
-			all[(*nall)++] = smp;
+			all[na++] = smp;
 			if (es)
 				edge_add(es, i, j, &p, l, smp);
 			if (smp->bad) {
@@ -469,9 +482,11 @@ static flipaa_status quadrant_level(const flipaa_frame *fr, const fa_tracer *tr,
 			for (ch = 0; ch < FA_CH; ch++)
 				qs->sum[q][ch] = qs->sum[q][ch] + smp->c[ch];
 			qs->n[q]++;
-			qs->samples++;
+			finite++;
 		}
 	}
+	*nall = na;
+	qs->samples += finite;
 	return FLIPAA_OK;
 }
 
