@@ -109,20 +109,28 @@ static void edge_result(const fa_edge_set *es, fa_refined *out)
 
 /* FLIPAA_FLAG_HALO: the quadrants beside a neighbour's sample half a pixel
  * outside that differs from the pixel's sample nearest to it (all[] holds
- * the pixel's primaries, then its first-level samples) */
+ * the pixel's primaries, then its first-level samples).  Where seen is not
+ * NULL, *seen gets bit h for each halo sample that is within the threshold
+ * of that nearest sample: the corner test (halo_corners) need not look for
+ * one again. */
 static unsigned halo_quadrants(const flipaa_frame *fr, const fa_qlayout *lay, const fa_pixel *px,
-                               const fa_sample *const *all)
+                               const fa_sample *const *all, unsigned *seen)
 {
-	unsigned esc = 0;
+	unsigned esc = 0, near = 0;
 	int h;
 	if (!fa_halo_on(&fr->cfg))
 		return 0;
 	for (h = 0; h < 4; h++) {
 		const fa_sample *a = all[lay->halo_slot[h]], *b = &px->halo[h];
-		if (px->halo_ok[h] && !a->bad && !b->bad &&
-		    (uint64_t)fa_gradient(a->e, b->e) > fr->escalate_above)
+		if (!px->halo_ok[h] || a->bad || b->bad)
+			continue;
+		if ((uint64_t)fa_gradient(a->e, b->e) > fr->escalate_above)
 			esc |= 1u << lay->halo_corner[h];
+		else
+			near |= 1u << h;
 	}
+	if (seen)
+		*seen |= near;
 	return esc;
 }
 
@@ -153,30 +161,33 @@ static int seen_by(const flipaa_frame *fr, const fa_sample *const *all, int n, c
 	return 0;
 }
 
+/* The corners of the halo samples that none of all[0..n-1] is within the
+ * threshold of; seen: those known to be (halo_quadrants). */
 static unsigned halo_corners(const flipaa_frame *fr, const fa_qlayout *lay, const fa_pixel *px,
-                             const fa_sample *const *all, int n)
+                             const fa_sample *const *all, int n, unsigned seen)
 {
 	unsigned corners = 0;
 	int h;
 	if (!fa_halo_on(&fr->cfg))
 		return 0;
 	for (h = 0; h < 4; h++)
-		if (px->halo_ok[h] && !px->halo[h].bad && !seen_by(fr, all, n, &px->halo[h]))
+		if (!((seen >> h) & 1u) && px->halo_ok[h] && !px->halo[h].bad && !seen_by(fr, all, n, &px->halo[h]))
 			corners |= 1u << lay->halo_corner[h];
 	return corners;
 }
 
 /* The corner samples of a refined pixel whose samples so far are
- * all[0..nall-1]: *corners gets the corners halo_corners names, smp[c] the
- * sample traced in each corner c of them (one packet), added to es. */
+ * all[0..nall-1] (seen: halo_corners'): *corners gets the corners
+ * halo_corners names, smp[c] the sample traced in each corner c of them
+ * (one packet), added to es. */
 static flipaa_status look_in_corners(const flipaa_frame *fr, const fa_tracer *tr, const fa_pixel *px,
                                      const fa_qlayout *lay, const fa_sample *const *all, int nall,
-                                     unsigned *corners, fa_sample smp[4], fa_edge_set *es)
+                                     unsigned seen, unsigned *corners, fa_sample smp[4], fa_edge_set *es)
 {
 	fa_packet p;
 	const double span = jitter_span(fr, FA_CORNER_CELL);
 	int at[4], c, l, n = 0;
-	*corners = halo_corners(fr, lay, px, all, nall);
+	*corners = halo_corners(fr, lay, px, all, nall, seen);
 	if (!*corners)
 		return FLIPAA_OK;
 	for (c = 0; c < 4; c++)
@@ -296,7 +307,7 @@ static int halo_whole(const flipaa_frame *fr, const fa_pixel *px, const fa_sampl
 		all[n++] = px->prim[s];
 	for (s = 0; s < nfirst; s++)
 		all[n++] = &first[s];
-	return halo_quadrants(fr, &fr->quad[(px->i & 1) | ((px->j & 1) << 1)], px, all) != 0;
+	return halo_quadrants(fr, &fr->quad[(px->i & 1) | ((px->j & 1) << 1)], px, all, NULL) != 0;
 }
 
 static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, void *call,
@@ -355,7 +366,7 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 			all[n++] = px->prim[s];
 		for (s = 0; s < nkept; s++)
 			all[n++] = &kept[s];
-		st = look_in_corners(fr, tr, px, &fr->quad[(px->i & 1) | ((px->j & 1) << 1)], all, n,
+		st = look_in_corners(fr, tr, px, &fr->quad[(px->i & 1) | ((px->j & 1) << 1)], all, n, 0,
 		                     &corners, corner, es);
 		if (st != FLIPAA_OK)
 			return st;
@@ -405,9 +416,9 @@ typedef struct fa_quad_sums {
 
 /* The quadrants that need escalation: those crossed by a pair of nearby
  * samples (all[0..n-1]: the primaries, then the first level, slot by slot)
- * that differ by more than the escalation threshold. */
+ * that differ by more than the escalation threshold (*seen: halo_quadrants'). */
 static unsigned quadrants_to_escalate(const flipaa_frame *fr, const fa_qlayout *lay, const fa_pixel *px,
-                                      const fa_sample *const *all, int n)
+                                      const fa_sample *const *all, int n, unsigned *seen)
 {
 	unsigned esc = 0;
 	int p;
@@ -421,7 +432,7 @@ static unsigned quadrants_to_escalate(const flipaa_frame *fr, const fa_qlayout *
 		if ((uint64_t)fa_gradient(a->e, b->e) > fr->escalate_above)
 			esc |= lay->pair[p].mask;
 	}
-	esc |= halo_quadrants(fr, lay, px, all);
+	esc |= halo_quadrants(fr, lay, px, all, seen);
 	/* three flagged quadrants escalate the whole pixel: a lone unflagged
 	 * quadrant's one sample would otherwise weigh as much as five, which
 	 * measured worse on moire (README) */
@@ -528,7 +539,7 @@ static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *t
 	fa_edge_set edge, *es = NULL;
 	fa_quad_sums qs;
 	flipaa_status st;
-	unsigned esc = 0;
+	unsigned esc = 0, seen = 0;
 	int nall = 0, s;
 	(void)call; /* stateless */
 	for (s = 0; s < px->k; s++)
@@ -545,7 +556,7 @@ static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *t
 		return st;
 	if (cfg->escalate != FLIPAA_REFINE_NONE) {
 		/* all[] holds the primaries and the whole first level here */
-		esc = quadrants_to_escalate(fr, lay, px, all, nall);
+		esc = quadrants_to_escalate(fr, lay, px, all, nall, &seen);
 		if (esc) {
 			out->escalated = 1;
 			st = quadrant_level(fr, tr, px->i, px->j, cfg->escalate, 2, lay->quad2, esc,
@@ -557,7 +568,7 @@ static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *t
 	if (fa_halo_on(cfg)) {
 		unsigned corners;
 		int c, ch;
-		st = look_in_corners(fr, tr, px, lay, all, nall, &corners, corner, es);
+		st = look_in_corners(fr, tr, px, lay, all, nall, seen, &corners, corner, es);
 		if (st != FLIPAA_OK)
 			return st;
 		/* a corner sample counts in its corner's quadrant */
