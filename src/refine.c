@@ -509,21 +509,29 @@ static flipaa_status quadrant_level(const flipaa_frame *fr, const fa_tracer *tr,
  * escalated (or none) that is exactly the plain sum and count. */
 static void combine_quadrants(const fa_quad_sums *qs, fa_refined *out)
 {
+	/* the sums in a local (which the compiler keeps in one register), each
+	 * quadrant's scale taken once for its four channels */
+	float sum[FA_CH] = { 0.0f, 0.0f, 0.0f, 0.0f }, weight = 0.0f;
 	int m = 0, q, ch;
 	for (q = 0; q < 4; q++)
 		if (qs->n[q] > m)
 			m = qs->n[q];
-	for (ch = 0; ch < FA_CH; ch++)
-		out->sum[ch] = 0.0f;
-	out->weight = 0.0f;
 	for (q = 0; q < 4; q++) {
 		if (qs->n[q] == 0)
 			continue;
-		for (ch = 0; ch < FA_CH; ch++)
-			out->sum[ch] = out->sum[ch] +
-			               (qs->n[q] == m ? qs->sum[q][ch] : qs->sum[q][ch] * ((float)m / (float)qs->n[q]));
-		out->weight = out->weight + (float)m;
+		if (qs->n[q] == m) {
+			for (ch = 0; ch < FA_CH; ch++)
+				sum[ch] = sum[ch] + qs->sum[q][ch];
+		} else {
+			const float scale = (float)m / (float)qs->n[q];
+			for (ch = 0; ch < FA_CH; ch++)
+				sum[ch] = sum[ch] + qs->sum[q][ch] * scale;
+		}
+		weight = weight + (float)m;
 	}
+	for (ch = 0; ch < FA_CH; ch++)
+		out->sum[ch] = sum[ch];
+	out->weight = weight;
 	out->samples = qs->samples;
 }
 
