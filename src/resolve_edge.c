@@ -104,7 +104,7 @@ static inline void track(__m128i pr, __m128i at, __m128i *hi, __m128i *ih, __m12
 static uint32_t farthest_pair(const fa_sample *const *s, int n, unsigned t, int *a, int *b)
 {
 	int32_t hi[8], lo[8];
-	int ihi[8], ilo[8], p, k, best_a = -1, best_b = -1;
+	int ihi[8], ilo[8], p, k, nk, best_a = -1, best_b = -1;
 	uint32_t best = 0;
 #if defined(__SSE2__)
 	{
@@ -143,13 +143,10 @@ static uint32_t farthest_pair(const fa_sample *const *s, int n, unsigned t, int 
 			if (t)
 				track(pr1, at, &hi1, &ih1, &lo1, &il1);
 		}
-		if (!t) {
-			/* lanes 0-3 are k = 0, 1, 4, 5; k = 2, 3, 6, 7 repeat them */
-			hi1 = _mm_shuffle_epi32(hi0, 0xee); lo1 = _mm_shuffle_epi32(lo0, 0xee);
-			ih1 = _mm_shuffle_epi32(ih0, 0xee); il1 = _mm_shuffle_epi32(il0, 0xee);
-			hi0 = _mm_shuffle_epi32(hi0, 0x44); lo0 = _mm_shuffle_epi32(lo0, 0x44);
-			ih0 = _mm_shuffle_epi32(ih0, 0x44); il0 = _mm_shuffle_epi32(il0, 0x44);
-		}
+		/* without transmit lanes 0-3 are k = 0, 1, 4, 5, and k = 2, 3, 6, 7
+		 * repeat them: the choice below, the best (gradient, a, b), is
+		 * the same over the four */
+		nk = t ? 8 : 4;
 		_mm_storeu_si128((__m128i *)(void *)hi, hi0); _mm_storeu_si128((__m128i *)(void *)(hi + 4), hi1);
 		_mm_storeu_si128((__m128i *)(void *)lo, lo0); _mm_storeu_si128((__m128i *)(void *)(lo + 4), lo1);
 		_mm_storeu_si128((__m128i *)(void *)ihi, ih0); _mm_storeu_si128((__m128i *)(void *)(ihi + 4), ih1);
@@ -157,6 +154,7 @@ static uint32_t farthest_pair(const fa_sample *const *s, int n, unsigned t, int 
 	}
 #else
 	(void)t;
+	nk = 8;
 	for (p = 0; p < n; p++) {
 		const uint16_t *e = s[p]->e;
 		const int32_t x = (int32_t)e[0] + e[1], y = (int32_t)e[0] - e[1];
@@ -174,7 +172,7 @@ static uint32_t farthest_pair(const fa_sample *const *s, int n, unsigned t, int 
 		}
 	}
 #endif
-	for (k = 0; k < 8; k++) {
+	for (k = 0; k < nk; k++) {
 		const uint32_t g = (uint32_t)(hi[k] - lo[k]);
 		const int pa = fa_imin(ihi[k], ilo[k]), pb = fa_imax(ihi[k], ilo[k]);
 		if (g == 0 || g < best)
@@ -255,7 +253,7 @@ static int fit_candidates(const fa_edge_set *es, unsigned *t)
 int fa_edge_resolve(const fa_edge_set *es, float out[FA_CH])
 {
 	const int n = es->n;
-	int64_t v[4], d = 0;
+	int64_t v[4], d = 0, tb = 0;
 	int a = -1, b = -1, p, ch, na = 0;
 	double side[FA_EDGE_MAX], suu = 0, suv = 0, svv = 0, su = 0, sv = 0, sy = 0, suy = 0, svy = 0;
 	double m[3][3], r[3], det, nu, nv, lo_a = 0, hi_b = 0, cov;
@@ -268,15 +266,17 @@ int fa_edge_resolve(const fa_edge_set *es, float out[FA_CH])
 		return 0;
 	if (farthest_pair(es->s, n, t, &a, &b) == 0)
 		return 0;
-	/* 1. two levels */
+	/* 1. two levels: t = (e_p - e_b) . v, as e_p . v - e_b . v (exact in 64
+	 * bits: four products below 2^32 each) */
 	for (ch = 0; ch < 4; ch++) {
 		v[ch] = (int64_t)es->s[a]->e[ch] - (int64_t)es->s[b]->e[ch];
 		d += v[ch] * v[ch];
+		tb += (int64_t)es->s[b]->e[ch] * v[ch];
 	}
 	for (p = 0; p < n; p++) {
-		int64_t t = 0;
-		for (ch = 0; ch < 4; ch++)
-			t += ((int64_t)es->s[p]->e[ch] - (int64_t)es->s[b]->e[ch]) * v[ch];
+		const uint16_t *e = es->s[p]->e;
+		const int64_t t = ((int64_t)e[0] * v[0] + (int64_t)e[1] * v[1] + (int64_t)e[2] * v[2] +
+		                   (int64_t)e[3] * v[3]) - tb;
 		if (4 * t > d && 4 * t < 3 * d)
 			return 0;
 		side[p] = 2 * t > d ? 1.0 : -1.0;
