@@ -507,6 +507,7 @@ struct flipaa_frame {
 	uint64_t refine_above;    /* integer units: refine when a gradient exceeds it */
 	uint64_t escalate_above;  /* integer units: escalate when a range or pair exceeds it */
 	const fa_refiner *refiner;/* chosen once from cfg; NULL when cfg.refine is NONE */
+	int halo;                 /* fa_halo_on(&cfg), taken once: a refined pixel asks it often */
 	fa_qlayout quad[4];       /* FLIPAA_FLAG_QUADRANTS: by parity i&1 | (j&1)<<1 */
 	/* each primary slot's position in a pixel, by the same parity
 	 * (flipaa_primary_points): the patterns' points are quarters, so these

@@ -220,6 +220,7 @@ flipaa_status flipaa_frame_create(const flipaa_config *cfg, int width, int heigh
 	atomic_init(&f->grad_sum, 0);
 	atomic_init(&f->grad_count, 0);
 	f->refiner = fa_select_refiner(cfg);
+	f->halo = fa_halo_on(cfg);
 	{
 		int par;
 		for (par = 0; par < 4; par++)

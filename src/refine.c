@@ -118,7 +118,7 @@ static unsigned halo_quadrants(const flipaa_frame *fr, const fa_qlayout *lay, co
 {
 	unsigned esc = 0, near = 0;
 	int h;
-	if (!fa_halo_on(&fr->cfg))
+	if (!fr->halo)
 		return 0;
 	for (h = 0; h < 4; h++) {
 		const fa_sample *a = all[lay->halo_slot[h]], *b = &px->halo[h];
@@ -168,7 +168,7 @@ static unsigned halo_corners(const flipaa_frame *fr, const fa_qlayout *lay, cons
 {
 	unsigned corners = 0;
 	int h;
-	if (!fa_halo_on(&fr->cfg))
+	if (!fr->halo)
 		return 0;
 	for (h = 0; h < 4; h++)
 		if (!((seen >> h) & 1u) && px->halo_ok[h] && !px->halo[h].bad && !seen_by(fr, all, n, &px->halo[h]))
@@ -301,7 +301,7 @@ static int halo_whole(const flipaa_frame *fr, const fa_pixel *px, const fa_sampl
 {
 	const fa_sample *all[FA_QSLOTS];
 	int s, n = 0;
-	if (!fa_halo_on(&fr->cfg))
+	if (!fr->halo)
 		return 0;
 	for (s = 0; s < px->k; s++)
 		all[n++] = px->prim[s];
@@ -338,7 +338,7 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 		edge_primaries(fr, px, es);
 	}
 	st = whole_level(fr, tr, px->i, px->j, cfg->refine, 1, first, &w,
-	                 ((cfg->flags & FLIPAA_FLAG_NOISE) || fa_halo_on(cfg) || es) ? kept : NULL, &nkept, es);
+	                 ((cfg->flags & FLIPAA_FLAG_NOISE) || fr->halo || es) ? kept : NULL, &nkept, es);
 	if (st != FLIPAA_OK)
 		return st;
 	/* escalate when the range of the samples so far (the gradient between
@@ -353,12 +353,12 @@ static flipaa_status refine_whole(const flipaa_frame *fr, const fa_tracer *tr, v
 	     (!px->by_halo && halo_whole(fr, px, kept, nkept))) &&
 	    !((cfg->flags & FLIPAA_FLAG_NOISE) && nkept > 0 && noise_like_pixel(px, kept, nkept))) {
 		st = whole_level(fr, tr, px->i, px->j, cfg->escalate, 2, second, &w,
-		                 (fa_halo_on(cfg) || es) ? kept : NULL, &nkept, es);
+		                 (fr->halo || es) ? kept : NULL, &nkept, es);
 		if (st != FLIPAA_OK)
 			return st;
 		out->escalated = 1;
 	}
-	if (fa_halo_on(cfg)) {
+	if (fr->halo) {
 		const fa_sample *all[4 + 16 + 16];
 		unsigned corners;
 		int n = 0, c;
@@ -573,7 +573,7 @@ static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *t
 				return st;
 		}
 	}
-	if (fa_halo_on(cfg)) {
+	if (fr->halo) {
 		unsigned corners;
 		int c, ch;
 		st = look_in_corners(fr, tr, px, lay, all, nall, seen, &corners, corner, es);

@@ -181,7 +181,7 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, const hal
 	for (s = 0; s < 4; s++)
 		px->prim[s] = s < k ? &full[s] : NULL;
 	memset(px->halo_ok, 0, sizeof px->halo_ok);
-	if (fa_halo_on(&fr->cfg)) {
+	if (fr->halo) {
 		size_t at[4];
 		int ok[4];
 		halo_indices(hr, sc->prim_idx, tw, p, x, at, ok);
@@ -293,7 +293,7 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 	const uint8_t *dup = j > dr->y0 ? drow - dstride : NULL, *ddown = j + 1 < dr->y1 ? drow + dstride : NULL;
 	const int cx = tile->x0 - dr->x0;
 	/* FLIPAA_FLAG_HALO's test of the pixels left alone (below) */
-	const int halo_test = fa_halo_on(&fr->cfg) && !(fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT);
+	const int halo_test = fr->halo && !(fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT);
 	uint8_t *counts = sc->counts + (size_t)(j - tile->y0) * tw;
 	fa_resolve_job job;
 	halo_row hr;
