@@ -72,12 +72,12 @@ static void edge_primaries(const flipaa_frame *fr, const fa_pixel *px, fa_edge_s
 {
 	/* the positions by parity (exact: flipaa_frame.prim_u) */
 	const int par = (px->i & 1) | ((px->j & 1) << 1);
-	int s;
-	for (s = 0; s < px->k; s++) {
-		es->u[s] = fr->prim_u[par][s];
-		es->v[s] = fr->prim_v[par][s];
-		es->s[s] = px->prim[s];
-	}
+	/* all four slots whatever k (those past k are written again or never
+	 * read): a copy of fixed size, where a loop to k became calls to
+	 * memcpy */
+	memcpy(es->u, fr->prim_u[par], sizeof fr->prim_u[par]);
+	memcpy(es->v, fr->prim_v[par], sizeof fr->prim_v[par]);
+	memcpy(es->s, px->prim, sizeof px->prim);
 	es->n = px->k;
 }
 
@@ -548,10 +548,11 @@ static flipaa_status refine_quadrants(const flipaa_frame *fr, const fa_tracer *t
 	fa_quad_sums qs;
 	flipaa_status st;
 	unsigned esc = 0, seen = 0;
-	int nall = 0, s;
+	int nall;
 	(void)call; /* stateless */
-	for (s = 0; s < px->k; s++)
-		all[nall++] = px->prim[s];
+	/* the four slots whatever k, as edge_primaries */
+	memcpy(all, px->prim, sizeof px->prim);
+	nall = px->k;
 	memset(&qs, 0, sizeof qs);
 	out->escalated = 0;
 	if (cfg->flags & FLIPAA_FLAG_EDGE) {
