@@ -257,6 +257,31 @@ static inline uint32_t fa_gradient(const uint16_t a[4], const uint16_t b[4])
 #endif
 }
 
+/* fa_gradient of two pairs, a0-b0 into *g0 and a1-b1 into *g1, in one
+ * register: the escalation's pair test asks for ten or so a pixel.  The
+ * sum of the four 16-bit differences of each pair is that of their low
+ * bytes plus 256 times that of their high bytes, which psadbw sums. */
+static inline void fa_gradient2(const uint16_t a0[4], const uint16_t b0[4], const uint16_t a1[4],
+                                const uint16_t b1[4], uint32_t *g0, uint32_t *g1)
+{
+#if defined(__SSE2__)
+	const __m128i zero = _mm_setzero_si128();
+	const __m128i x = _mm_unpacklo_epi64(_mm_loadl_epi64((const __m128i *)(const void *)a0),
+	                                     _mm_loadl_epi64((const __m128i *)(const void *)a1));
+	const __m128i y = _mm_unpacklo_epi64(_mm_loadl_epi64((const __m128i *)(const void *)b0),
+	                                     _mm_loadl_epi64((const __m128i *)(const void *)b1));
+	const __m128i d = _mm_or_si128(_mm_subs_epu16(x, y), _mm_subs_epu16(y, x));
+	const __m128i lo = _mm_sad_epu8(_mm_and_si128(d, _mm_set1_epi16(0xff)), zero);
+	const __m128i hi = _mm_sad_epu8(_mm_srli_epi16(d, 8), zero);
+	const __m128i g = _mm_add_epi64(lo, _mm_slli_epi64(hi, 8));
+	*g0 = (uint32_t)_mm_cvtsi128_si32(g);
+	*g1 = (uint32_t)_mm_cvtsi128_si32(_mm_shuffle_epi32(g, 0x0e));
+#else
+	*g0 = fa_gradient_scalar(a0, b0);
+	*g1 = fa_gradient_scalar(a1, b1);
+#endif
+}
+
 /* ---- per-ISA kernels --------------------------------------------------- */
 /* Gradient job for n pixels with k primary samples each: encoded channel ch
  * of slot s of pixel p is e[(s * 4 + ch) * stride + p]. */

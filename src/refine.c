@@ -420,16 +420,27 @@ typedef struct fa_quad_sums {
 static unsigned quadrants_to_escalate(const flipaa_frame *fr, const fa_qlayout *lay, const fa_pixel *px,
                                       const fa_sample *const *all, int n, unsigned *seen)
 {
+	const uint64_t above = fr->escalate_above;
 	unsigned esc = 0;
 	int p;
 	/* FLIPAA_FLAG_NOISE: samples that do not fit one edge escalate nowhere */
 	if ((fr->cfg.flags & FLIPAA_FLAG_NOISE) && fa_noise_like(all, n))
 		return 0;
-	for (p = 0; p < lay->npairs; p++) {
+	/* esc is the OR of the masks of the differing pairs, whatever their
+	 * order: the pairs two at a time (fa_gradient2) */
+	for (p = 0; p + 1 < lay->npairs; p += 2) {
+		const fa_qpair *q0 = &lay->pair[p], *q1 = &lay->pair[p + 1];
+		const fa_sample *a0 = all[q0->a], *b0 = all[q0->b], *a1 = all[q1->a], *b1 = all[q1->b];
+		uint32_t g0, g1;
+		fa_gradient2(a0->e, b0->e, a1->e, b1->e, &g0, &g1);
+		if (g0 > above && !a0->bad && !b0->bad)
+			esc |= q0->mask;
+		if (g1 > above && !a1->bad && !b1->bad)
+			esc |= q1->mask;
+	}
+	if (p < lay->npairs) {
 		const fa_sample *a = all[lay->pair[p].a], *b = all[lay->pair[p].b];
-		if (a->bad || b->bad || (esc | lay->pair[p].mask) == esc)
-			continue;
-		if ((uint64_t)fa_gradient(a->e, b->e) > fr->escalate_above)
+		if ((uint64_t)fa_gradient(a->e, b->e) > above && !a->bad && !b->bad)
 			esc |= lay->pair[p].mask;
 	}
 	esc |= halo_quadrants(fr, lay, px, all, seen);

@@ -182,6 +182,19 @@ static void pair_gradient(void)
 		if (fa_gradient(a, b) != fa_gradient_scalar(a, b) && wrong++ < 5)
 			fprintf(stderr, "fa_gradient %u, scalar %u for %u %u %u %u / %u %u %u %u\n", fa_gradient(a, b),
 			        fa_gradient_scalar(a, b), a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]);
+		/* fa_gradient2: this pair in the low half, another in the high */
+		{
+			uint16_t c[4], d[4];
+			uint32_t g0, g1;
+			for (ch = 0; ch < 4; ch++) {
+				c[ch] = paint_u16();
+				d[ch] = paint_u16();
+			}
+			fa_gradient2(a, b, c, d, &g0, &g1);
+			if ((g0 != fa_gradient_scalar(a, b) || g1 != fa_gradient_scalar(c, d)) && wrong++ < 5)
+				fprintf(stderr, "fa_gradient2 %u %u, scalar %u %u\n", g0, g1, fa_gradient_scalar(a, b),
+				        fa_gradient_scalar(c, d));
+		}
 	}
 	CHECK(wrong == 0);
 }
