@@ -178,18 +178,22 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, const hal
 	px->k = k;
 	for (s = 0; s < k; s++)
 		memo_expand(fr, st, hr->ta, hr->plain, sc, sc->prim_idx[(size_t)s * tw + p], &full[s]);
-	for (s = 0; s < 4; s++)
-		px->prim[s] = s < k ? &full[s] : NULL;
+	/* k is 3 or 4 (fa_pixel_refs): the slots by hand, where the loop
+	 * to 4 measured dearer */
+	px->prim[0] = &full[0];
+	px->prim[1] = &full[1];
+	px->prim[2] = &full[2];
+	px->prim[3] = k > 3 ? &full[3] : NULL;
 	memset(px->halo_ok, 0, sizeof px->halo_ok);
 	if (fr->halo) {
 		size_t at[4];
 		int ok[4];
 		halo_indices(hr, sc->prim_idx, tw, p, x, at, ok);
-		for (s = 0; s < 4; s++)
-			if (ok[s]) {
+		for (s = 0; s < 4; s++) {
+			px->halo_ok[s] = (uint8_t)ok[s];
+			if (ok[s])
 				memo_expand(fr, st, hr->ta, hr->plain, sc, at[s], &px->halo[s]);
-				px->halo_ok[s] = 1;
-			}
+		}
 	}
 }
 
