@@ -465,12 +465,20 @@ static flipaa_status quadrant_level(const flipaa_frame *fr, const fa_tracer *tr,
 	double stratum, span;
 	/* the counts in locals, stored once: through the pointers every store
 	 * to a sample would reload them */
-	int pick[16], npick = 0, n, s, l, ch, base, na = *nall, finite = 0;
+	static const int every[16] = { 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15 };
+	int picked[16], npick = 0, n, s, l, ch, base, na = *nall, finite = 0;
+	const int *pick = picked;
 	n = fa_refine_points(pattern, i, j, &u, &v, &stratum);
 	span = jitter_span(fr, stratum);
-	for (s = 0; s < n; s++)
-		if ((quadrants >> quad[s]) & 1u)
-			pick[npick++] = s;
+	if (quadrants == FA_QUADRANTS_ALL) {
+		/* every point (the whole first level, most second ones) */
+		pick = every;
+		npick = n;
+	} else {
+		for (s = 0; s < n; s++)
+			if ((quadrants >> quad[s]) & 1u)
+				picked[npick++] = s;
+	}
 	for (base = 0; base < npick; base += 4) {
 		fa_packet p;
 		fa_sample *dst[4];
