@@ -154,11 +154,17 @@ static const double corner_v[4] = { 0.5 * FA_CORNER_CELL, 0.5 * FA_CORNER_CELL,
  * threshold of b. */
 static int seen_by(const flipaa_frame *fr, const fa_sample *const *all, int n, const fa_sample *b)
 {
+	const uint64_t above = fr->escalate_above;
 	int s;
-	for (s = 0; s < n; s++)
-		if (!all[s]->bad && (uint64_t)fa_gradient(all[s]->e, b->e) <= fr->escalate_above)
+	/* two at a time (fa_gradient2): the answer is the same whichever of
+	 * them is the one */
+	for (s = 0; s + 1 < n; s += 2) {
+		uint32_t g0, g1;
+		fa_gradient2(all[s]->e, b->e, all[s + 1]->e, b->e, &g0, &g1);
+		if ((!all[s]->bad && g0 <= above) || (!all[s + 1]->bad && g1 <= above))
 			return 1;
-	return 0;
+	}
+	return s < n && !all[s]->bad && (uint64_t)fa_gradient(all[s]->e, b->e) <= above;
 }
 
 /* The corners of the halo samples that none of all[0..n-1] is within the
