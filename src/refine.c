@@ -117,14 +117,21 @@ static unsigned halo_quadrants(const flipaa_frame *fr, const fa_qlayout *lay, co
                                const fa_sample *const *all, unsigned *seen)
 {
 	unsigned esc = 0, near = 0;
+	uint32_t g[4];
 	int h;
 	if (!fr->halo)
 		return 0;
+	/* the four gradients two at a time (fa_gradient2; a halo sample
+	 * outside the image has encoding 0, gather_refined) */
+	fa_gradient2(all[lay->halo_slot[0]]->e, px->halo[0].e, all[lay->halo_slot[1]]->e, px->halo[1].e,
+	             &g[0], &g[1]);
+	fa_gradient2(all[lay->halo_slot[2]]->e, px->halo[2].e, all[lay->halo_slot[3]]->e, px->halo[3].e,
+	             &g[2], &g[3]);
 	for (h = 0; h < 4; h++) {
 		const fa_sample *a = all[lay->halo_slot[h]], *b = &px->halo[h];
 		if (!px->halo_ok[h] || a->bad || b->bad)
 			continue;
-		if ((uint64_t)fa_gradient(a->e, b->e) > fr->escalate_above)
+		if ((uint64_t)g[h] > fr->escalate_above)
 			esc |= 1u << lay->halo_corner[h];
 		else
 			near |= 1u << h;

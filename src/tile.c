@@ -193,6 +193,8 @@ static void gather_refined(const flipaa_frame *fr, const fa_store *st, const hal
 			px->halo_ok[s] = (uint8_t)ok[s];
 			if (ok[s])
 				memo_expand(fr, st, hr->ta, hr->plain, sc, at[s], &px->halo[s]);
+			else   /* halo_quadrants reads its encoding (and then leaves it) */
+				memset(px->halo[s].e, 0, sizeof px->halo[s].e);
 		}
 	}
 }
