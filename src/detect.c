@@ -40,10 +40,22 @@ static void encode_slot(const flipaa_frame *fr, const fa_store *st, const size_t
 		 * own loop, since in one loop the compiler evaluates the
 		 * non-finite test for every sample (15 instructions a pixel
 		 * more, stages-ir, flat) */
+		/* a colour equal to the last one encoded keeps its encoding:
+		 * backgrounds and flat areas repeat one colour exactly */
+		uint32_t kr = 0, kg = 0, kb = 0;
+		int known = 0;
 		for (p = 0; p < n; p++) {
 			if (idx[p] != last) {
+				const fa_stored *c = &st->s[idx[p]];
+				const uint32_t r = fa_bits_of(c->c[0]), g = fa_bits_of(c->c[1]), b = fa_bits_of(c->c[2]);
 				last = idx[p];
-				fa_encode_stored(fr, &st->s[last], 0.0f, v);
+				if (!known || r != kr || g != kg || b != kb) {
+					fa_encode_stored(fr, c, 0.0f, v);
+					kr = r;
+					kg = g;
+					kb = b;
+					known = 1;
+				}
 			}
 			e0[p] = v[0];
 			e1[p] = v[1];

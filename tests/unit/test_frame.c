@@ -409,6 +409,23 @@ static int flat(const flipaa_trace_args *a)
 	return 0;
 }
 
+/* an edge at x = 2 in one channel only (user: its index), the others equal
+ * on both sides */
+static int one_channel_edge(const flipaa_trace_args *a)
+{
+	const int ch = *(const int *)a->user;
+	int l;
+	for (l = 0; l < 4; l++) {
+		float c[3] = { 0.25f, 0.5f, 0.75f };
+		if (!a->valid[l])
+			continue;
+		c[ch] = a->x[l] < 2.0 ? 0.125f : 0.875f;
+		a->r[l] = c[0]; a->g[l] = c[1]; a->b[l] = c[2];
+		a->f[l] = a->t[l] = 0.0f;
+	}
+	return 0;
+}
+
 static void thresholds(void)
 {
 	flipaa_config cfg;
@@ -434,6 +451,22 @@ static void thresholds(void)
 	CHECK_STATUS(tu_render(&cfg, 8, 4, NULL, 3, 3, flat, NULL, img, NULL, &st, &t), FLIPAA_OK);
 	CHECK(st.pixels_refined == 0 && t == 0.0);
 	CHECK(img[0] == 0.25f && img[1] == 0.5f && img[2] == 0.75f);
+	/* an edge in one channel alone is seen in frame mode, whose rows
+	 * keep the encoding of a repeated colour (detect.c, encode_slot):
+	 * the same pixels refine as for an edge in all three */
+	{
+		flipaa_stats ref;
+		int ch;
+		memset(&ref, 0, sizeof ref);
+		CHECK_STATUS(tu_render(&cfg, 8, 4, NULL, 3, 3, two_tone, NULL, img, NULL, &ref, &t), FLIPAA_OK);
+		CHECK(ref.pixels_refined > 0);
+		for (ch = 0; ch < 3; ch++) {
+			memset(&st, 0, sizeof st);
+			CHECK_STATUS(tu_render(&cfg, 8, 4, NULL, 3, 3, one_channel_edge, &ch, img, NULL, &st, &t),
+			             FLIPAA_OK);
+			CHECK(t > 0.0 && st.pixels_refined == ref.pixels_refined);
+		}
+	}
 	/* the floor and the cap clamp the frame mean */
 	cfg.threshold_floor = 0.5;
 	CHECK_STATUS(tu_render(&cfg, 8, 4, NULL, 3, 3, flat, NULL, img, NULL, NULL, &t), FLIPAA_OK);
