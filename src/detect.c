@@ -215,7 +215,30 @@ void fa_decide_frame(flipaa_frame *fr)
 	 * threshold refines no finite pixel (no bucket is above it) */
 	const unsigned tb = fa_grad_bucket(exact_at_tb ? (uint32_t)refine_above : 4u * FA_ENC_ONE);
 	int signals = fa_signals_on(&fr->cfg), texture = (fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT) != 0;
-	for (j = win->y0; j < win->y1; j++) {
+	if (!signals) {
+		/* without signals a pixel's decision is a function of its bucket
+		 * alone, but at the threshold's own bucket (exact_at_tb): a table
+		 * of the 256 buckets, 8 instructions a pixel instead of 22
+		 * (stages-ir, flat) */
+		uint8_t by_bucket[256];
+		const unsigned exact_b = exact_at_tb ? tb : 256u;
+		unsigned b;
+		for (b = 0; b < 256; b++)
+			by_bucket[b] = (uint8_t)(((b == FA_BUCKET_BAD || b > tb) ? FA_DECIDE_SELF : 0) |
+			                         (!texture && b == 0 ? FA_DECIDE_FLAT : 0));
+		for (j = win->y0; j < win->y1; j++) {
+			uint8_t *d = decision + (size_t)(j - win->y0) * ww;
+			for (p = 0; p < ww; p++) {
+				b = d[p];
+				if (b == exact_b)
+					d[p] = (uint8_t)((pixel_gmax(fr, win->x0 + p, j) > refine_above ? FA_DECIDE_SELF : 0) |
+					                 by_bucket[b]);
+				else
+					d[p] = by_bucket[b];
+			}
+		}
+	}
+	for (j = win->y0; signals && j < win->y1; j++) {
 		uint8_t *d = decision + (size_t)(j - win->y0) * ww;
 		for (p = 0; p < ww; p++) {
 			const unsigned b = d[p];

@@ -426,11 +426,27 @@ static int one_channel_edge(const flipaa_trace_args *a)
 	return 0;
 }
 
+/* an edge at x = 2 from 0 to 0.5 in rows above y = 4 and to 0.52 below:
+ * with gamma 1 gradients of 98304 and 102234, one bucket of the frame's
+ * (fa_grad_bucket) */
+static int two_edges(const flipaa_trace_args *a)
+{
+	int l;
+	for (l = 0; l < 4; l++) {
+		float v = a->x[l] < 2.0 ? 0.0f : a->y[l] < 4.0 ? 0.5f : 0.52f;
+		if (!a->valid[l])
+			continue;
+		a->r[l] = a->g[l] = a->b[l] = v;
+		a->f[l] = a->t[l] = 0.0f;
+	}
+	return 0;
+}
+
 static void thresholds(void)
 {
 	flipaa_config cfg;
 	flipaa_stats st;
-	float img[8 * 4 * 5];
+	float img[8 * 4 * 5], img8[8 * 8 * 5];
 	double t;
 	flipaa_config_preset(&cfg, FLIPAA_PRESET_PAPER_TRI);
 	cfg.gamma = 1.0;
@@ -466,6 +482,24 @@ static void thresholds(void)
 			             FLIPAA_OK);
 			CHECK(t > 0.0 && st.pixels_refined == ref.pixels_refined);
 		}
+	}
+	/* a threshold inside a bucket: frame mode decides that bucket's
+	 * pixels by their exact gradient (floor = cap sets the threshold) */
+	{
+		const double at[3] = { 1.49, 1.53, 1.57 };   /* below, between, above */
+		const double floor0 = cfg.threshold_floor, cap0 = cfg.threshold_cap;
+		uint64_t refined[3];
+		int i;
+		for (i = 0; i < 3; i++) {
+			cfg.threshold_floor = cfg.threshold_cap = at[i];
+			memset(&st, 0, sizeof st);
+			CHECK_STATUS(tu_render(&cfg, 8, 8, NULL, 3, 3, two_edges, NULL, img8, NULL, &st, &t), FLIPAA_OK);
+			CHECK(t == at[i]);
+			refined[i] = st.pixels_refined;
+		}
+		CHECK(refined[2] == 0 && refined[1] > 0 && refined[1] < refined[0]);
+		cfg.threshold_floor = floor0;
+		cfg.threshold_cap = cap0;
 	}
 	/* the floor and the cap clamp the frame mean */
 	cfg.threshold_floor = 0.5;
