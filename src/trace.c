@@ -378,17 +378,8 @@ flipaa_status fa_trace_store(const flipaa_frame *fr, fa_store *st, const flipaa_
 				ta = atomic_load_explicit(&st->t, memory_order_acquire);
 				if (full && !ta && !st->aux) {
 					/* four lanes, and nothing to do beyond their colours
-					 * where every transmit is 0 and every channel finite
-					 * (x - x is NaN for a NaN or infinite x, +0 else;
-					 * fa_nonfinite) */
-					float z = 0.0f;
-					uint32_t tbits = 0;
-					for (l = 0; l < 4; l++) {
-						const float tv = fa_packet_t(&p, l);
-						z += (p.r[l] - p.r[l]) + (p.g[l] - p.g[l]) + (p.b[l] - p.b[l]) + (tv - tv);
-						tbits |= fa_bits_of(tv);
-					}
-					if (tbits == 0 && z == z) {
+					 * where every transmit is 0 and every channel finite */
+					if (fa_packet_plain(&p)) {
 						for (l = 0; l < 4; l++) {
 							st->s[idx[l]].c[0] = p.r[l];
 							st->s[idx[l]].c[1] = p.g[l];

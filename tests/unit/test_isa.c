@@ -199,6 +199,39 @@ static void pair_gradient(void)
 	CHECK(wrong == 0);
 }
 
+/* fa_packet_plain against its scalar form on packets that are mostly
+ * plain: each channel one of paint_float's values (NaN, infinities, -0,
+ * huge and tiny ones among them) one time in 64, transmits 0, -0 or such a
+ * value; both answers must come up often */
+static float rarely_odd(float usual)
+{
+	return next_u32() % 64 == 0 ? paint_float() : usual;
+}
+
+static void packet_plain(void)
+{
+	int trial, l;
+	uint64_t wrong = 0, plain = 0;
+	for (trial = 0; trial < 200000; trial++) {
+		fa_packet p;
+		memset(&p, 0, sizeof p);
+		for (l = 0; l < 4; l++) {
+			p.r[l] = rarely_odd((float)(next_u32() % 1000) / 999.0f);
+			p.g[l] = rarely_odd(0.5f);
+			p.b[l] = rarely_odd(-0.0f);
+			p.f[l] = rarely_odd(0.0f);
+			p.t[l] = next_u32() % 8 == 0 ? -0.0f : rarely_odd(0.0f);
+		}
+		plain += (uint64_t)(fa_packet_plain_scalar(&p) != 0);
+		if (!fa_packet_plain(&p) != !fa_packet_plain_scalar(&p) && wrong++ < 5)
+			fprintf(stderr, "fa_packet_plain %d, scalar %d\n", fa_packet_plain(&p), fa_packet_plain_scalar(&p));
+	}
+	CHECK(wrong == 0);
+	if (!(plain > 20000 && plain < 190000))
+		fprintf(stderr, "packet_plain: %llu of 200000 plain\n", (unsigned long long)plain);
+	CHECK(plain > 20000 && plain < 190000);
+}
+
 /* fa_farthest_pair against the search of every pair in (p, q) order that
  * it replaced: the same gradient and the same first pair at a tie, on sets
  * of 0 .. FA_EDGE_MAX samples whose channels take few values (ties in every
@@ -243,6 +276,7 @@ int main(void)
 	int isa, tested = 0;
 	CHECK(ref && ref->isa == FLIPAA_ISA_SCALAR);
 	pair_gradient();
+	packet_plain();
 	farthest_pair();
 	for (isa = FLIPAA_ISA_SSE2; isa <= FLIPAA_ISA_SSE41; isa++) {
 		const fa_kernels *k = fa_select_kernels((flipaa_isa)isa);
