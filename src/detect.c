@@ -39,29 +39,36 @@ static void encode_slot(const flipaa_frame *fr, const fa_store *st, const size_t
 		/* the common case: no transmit array, nothing non-finite; its
 		 * own loop, since in one loop the compiler evaluates the
 		 * non-finite test for every sample (15 instructions a pixel
-		 * more, stages-ir, flat) */
-		/* a colour equal to the last one encoded keeps its encoding:
-		 * backgrounds and flat areas repeat one colour exactly */
+		 * more, stages-ir, flat).  Every transmit is 0 here, so is its
+		 * encoding (fa_encode_stored).  A colour equal to the last one
+		 * encoded keeps its encoding: backgrounds and flat areas repeat
+		 * one colour exactly.  The encoding in locals, not in an array
+		 * the compiler would load again for every pixel. */
+		const fa_encoder *en = &fr->enc;
 		uint32_t kr = 0, kg = 0, kb = 0;
+		uint16_t v0 = 0, v1 = 0, v2 = 0;
 		int known = 0;
 		for (p = 0; p < n; p++) {
-			if (idx[p] != last) {
-				const fa_stored *c = &st->s[idx[p]];
-				const uint32_t r = fa_bits_of(c->c[0]), g = fa_bits_of(c->c[1]), b = fa_bits_of(c->c[2]);
-				last = idx[p];
-				if (!known || r != kr || g != kg || b != kb) {
-					fa_encode_stored(fr, c, 0.0f, v);
-					kr = r;
-					kg = g;
-					kb = b;
+			const size_t i = idx[p];
+			if (i != last) {
+				const fa_stored *c = &st->s[i];
+				const uint32_t cr = fa_bits_of(c->c[0]), cg = fa_bits_of(c->c[1]), cb = fa_bits_of(c->c[2]);
+				last = i;
+				if (!known || cr != kr || cg != kg || cb != kb) {
+					v0 = fa_encode(en, c->c[0]);
+					v1 = fa_encode(en, c->c[1]);
+					v2 = fa_encode(en, c->c[2]);
+					kr = cr;
+					kg = cg;
+					kb = cb;
 					known = 1;
 				}
 			}
-			e0[p] = v[0];
-			e1[p] = v[1];
-			e2[p] = v[2];
-			e3[p] = v[3];
+			e0[p] = v0;
+			e1[p] = v1;
+			e2[p] = v2;
 		}
+		memset(e3, 0, (size_t)n * sizeof *e3);
 		memset(sbad, 0, (size_t)n);
 		return;
 	}
