@@ -97,6 +97,20 @@ static inline void resolve_pixel(const fa_resolve_job *job, int p, __m128 sum)
 	_mm_store_ss(job->out + (size_t)p * 5 + 4, _mm_shuffle_ps(v, v, _MM_SHUFFLE(3, 3, 3, 3)));
 }
 
+/* resolve_pixel for lane L of four pixels' pw, count > 0 and divisors: the
+ * same operations, the broadcasts by shuffle from one load of four pixels
+ * (stages-ir render_tile, flat: 81.4 -> 75.0 instructions a pixel) */
+#define FA_LANE(v, L) _mm_shuffle_ps((v), (v), _MM_SHUFFLE(L, L, L, L))
+#define FA_RESOLVE_LANE(job, p, L, sum, pw4, ok4, den4) \
+	do { \
+		const __m128 rgb_ = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1)); \
+		__m128 s_ = _mm_add_ps(_mm_mul_ps(FA_LANE(pw4, L), (sum)), \
+		                       _mm_loadu_ps((job)->rsum + (size_t)((p) + (L)) * FA_CH)); \
+		__m128 v_ = _mm_and_ps(FA_LANE(ok4, L), _mm_div_ps(s_, FA_LANE(den4, L))); \
+		_mm_storeu_ps((job)->out + (size_t)((p) + (L)) * 5, _mm_and_ps(v_, rgb_)); \
+		_mm_store_ss((job)->out + (size_t)((p) + (L)) * 5 + 4, FA_LANE(v_, 3)); \
+	} while (0)
+
 void FA_SSE_SUFFIX(fa_resolve)(const fa_resolve_job *job)
 {
 	/* a pixel's four channels in one register: the records are loaded
@@ -109,7 +123,25 @@ void FA_SSE_SUFFIX(fa_resolve)(const fa_resolve_job *job)
 	if (job->idx && rec == 3 && k == 3) {
 		/* FLIPTRI from the store, the common case */
 		const size_t *i0 = job->idx, *i1 = i0 + n, *i2 = i1 + n;
-		for (p = 0; p < n; p++) {
+		const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+		for (p = 0; p + 4 <= n; p += 4) {
+			const __m128 pw4 = _mm_loadu_ps(job->pw + p), cnt4 = _mm_loadu_ps(job->count + p);
+			const __m128 ok4 = _mm_cmpgt_ps(cnt4, zero);
+			const __m128 den4 = _mm_or_ps(_mm_and_ps(ok4, cnt4), _mm_andnot_ps(ok4, one));
+			__m128 s0 = _mm_add_ps(_mm_add_ps(_mm_loadu_ps(c + 3 * i0[p]), _mm_loadu_ps(c + 3 * i1[p])),
+			                       _mm_loadu_ps(c + 3 * i2[p]));
+			__m128 s1 = _mm_add_ps(_mm_add_ps(_mm_loadu_ps(c + 3 * i0[p + 1]), _mm_loadu_ps(c + 3 * i1[p + 1])),
+			                       _mm_loadu_ps(c + 3 * i2[p + 1]));
+			__m128 s2 = _mm_add_ps(_mm_add_ps(_mm_loadu_ps(c + 3 * i0[p + 2]), _mm_loadu_ps(c + 3 * i1[p + 2])),
+			                       _mm_loadu_ps(c + 3 * i2[p + 2]));
+			__m128 s3 = _mm_add_ps(_mm_add_ps(_mm_loadu_ps(c + 3 * i0[p + 3]), _mm_loadu_ps(c + 3 * i1[p + 3])),
+			                       _mm_loadu_ps(c + 3 * i2[p + 3]));
+			FA_RESOLVE_LANE(job, p, 0, _mm_and_ps(s0, rgb), pw4, ok4, den4);
+			FA_RESOLVE_LANE(job, p, 1, _mm_and_ps(s1, rgb), pw4, ok4, den4);
+			FA_RESOLVE_LANE(job, p, 2, _mm_and_ps(s2, rgb), pw4, ok4, den4);
+			FA_RESOLVE_LANE(job, p, 3, _mm_and_ps(s3, rgb), pw4, ok4, den4);
+		}
+		for (; p < n; p++) {
 			__m128 sum = _mm_add_ps(_mm_add_ps(_mm_loadu_ps(c + 3 * i0[p]), _mm_loadu_ps(c + 3 * i1[p])),
 			                        _mm_loadu_ps(c + 3 * i2[p]));
 			resolve_pixel(job, p, _mm_and_ps(sum, rgb));
