@@ -138,18 +138,6 @@ void fa_row_gradients(const flipaa_frame *fr, const fa_store *st, int x0, int j,
 		fa_row_signals(fr, st, x0, j, rb);
 }
 
-/* 16 buckets per octave: gradients below 16 are their own bucket, then
- * (n - 3) * 16 + the next 4 bits below the leading one of an n-bit
- * gradient; 4 * FA_ENC_ONE (18 bits) is bucket 239 at most. */
-uint8_t fa_grad_bucket(uint32_t g)
-{
-	int n;
-	if (g < 16)
-		return (uint8_t)g;
-	n = 31 - __builtin_clz(g);
-	return (uint8_t)(16 * (n - 3) + ((g >> (n - 4)) & 15));
-}
-
 /* The largest pair-wise colour gradient of one pixel of the frame store
  * (its samples are finite: its bucket is not FA_BUCKET_BAD). */
 static uint64_t colour_gmax(const flipaa_frame *fr, int i, int j)

@@ -723,7 +723,18 @@ void fa_row_gradients(const flipaa_frame *fr, const fa_store *st, int x0, int j,
  * in the threshold's own bucket (1/16 of an octave of gradients) have
  * their gradients computed again. */
 #define FA_BUCKET_BAD 255u
-uint8_t fa_grad_bucket(uint32_t gmax);
+/* 16 buckets per octave: gradients below 16 are their own bucket, then
+ * (n - 3) * 16 + the next 4 bits below the leading one of an n-bit
+ * gradient; 4 * FA_ENC_ONE (18 bits) is bucket 239 at most.  Inline: the
+ * presample's reduction calls it for every pixel. */
+static inline uint8_t fa_grad_bucket(uint32_t g)
+{
+	int n;
+	if (g < 16)
+		return (uint8_t)g;
+	n = 31 - __builtin_clz(g);
+	return (uint8_t)(16 * (n - 3) + ((g >> (n - 4)) & 15));
+}
 /* The buckets of fr->decision into the decisions of the whole window. */
 void fa_decide_frame(flipaa_frame *fr);
 /* The decisions of the pixels of rect `decide` into sc->decision (row-major,

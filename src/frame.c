@@ -398,6 +398,15 @@ flipaa_status flipaa_frame_finish_presample(flipaa_frame *frame)
 		gmax = rb->gmax;
 		gsum = rb->gsum;
 		n = rb->n;
+		if (fa_store_all_finite(&frame->store)) {
+			/* nothing bad: the common case in a loop of its own */
+			for (p = 0; p < n; p++) {
+				bucket[p] = fa_grad_bucket(gmax[p]);
+				sum += gsum[p];
+			}
+			count += (uint64_t)pairs * (uint64_t)n;
+			continue;
+		}
 		for (p = 0; p < n; p++) {
 			if (bad[p]) {
 				bucket[p] = FA_BUCKET_BAD;
