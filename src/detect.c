@@ -130,6 +130,8 @@ void fa_row_gradients(const flipaa_frame *fr, const fa_store *st, int x0, int j,
 	job.n = n;
 	job.k = k;
 	job.stride = n;
+	/* every transmit 0: their rows need not be read */
+	job.nch = fa_store_tarray(st) ? 4 : 3;
 	job.e = rb->e;
 	job.gmax = rb->gmax;
 	job.gsum = rb->gsum;

@@ -287,6 +287,8 @@ static inline void fa_gradient2(const uint16_t a0[4], const uint16_t b0[4], cons
  * of slot s of pixel p is e[(s * 4 + ch) * stride + p]. */
 typedef struct fa_grad_job {
 	int n, k, stride;
+	int nch;          /* channels compared: 3 (the transmit rows not read, as
+	                     where every transmit is 0) or 4 */
 	const uint16_t *e;
 	uint32_t *gmax;   /* [n] largest pair-wise gradient */
 	uint32_t *gsum;   /* [n] sum of the pair-wise gradients */

@@ -25,7 +25,7 @@ void fa_gradients_scalar(const fa_grad_job *job)
 		uint32_t gmax = 0, gsum = 0;
 		for (a = 0; a < k; a++)
 			for (ch = 0; ch < 4; ch++)
-				e[a][ch] = job->e[(size_t)(a * 4 + ch) * st + p];
+				e[a][ch] = ch < job->nch ? job->e[(size_t)(a * 4 + ch) * st + p] : 0;
 		for (a = 0; a < k; a++) {
 			for (b = a + 1; b < k; b++) {
 				uint32_t g = fa_gradient(e[a], e[b]);

@@ -33,43 +33,59 @@ static inline __m128i max_epu32(__m128i a, __m128i b)
 #endif
 }
 
+/* Pixels p .. p + 7: their largest and summed pair gradients over the
+ * first three channels, and the transmit's where `four` (a constant after
+ * inlining, so each form has its own loop) */
+static inline void gradients8(const fa_grad_job *job, int p, int four)
+{
+	const int k = job->k, st = job->stride;
+	const __m128i zero = _mm_setzero_si128();
+	__m128i gmax_lo = zero, gmax_hi = zero, gsum_lo = zero, gsum_hi = zero;
+	int a, b;
+	for (a = 0; a < k; a++) {
+		for (b = a + 1; b < k; b++) {
+			const uint16_t *ea = job->e + (size_t)(a * 4) * st + p;
+			const uint16_t *eb = job->e + (size_t)(b * 4) * st + p;
+			__m128i a0 = _mm_loadu_si128((const __m128i *)(const void *)ea);
+			__m128i a1 = _mm_loadu_si128((const __m128i *)(const void *)(ea + st));
+			__m128i a2 = _mm_loadu_si128((const __m128i *)(const void *)(ea + 2 * st));
+			__m128i b0 = _mm_loadu_si128((const __m128i *)(const void *)eb);
+			__m128i b1 = _mm_loadu_si128((const __m128i *)(const void *)(eb + st));
+			__m128i b2 = _mm_loadu_si128((const __m128i *)(const void *)(eb + 2 * st));
+			__m128i d0 = absdiff_epu16(a0, b0), d1 = absdiff_epu16(a1, b1), d2 = absdiff_epu16(a2, b2);
+			__m128i glo = _mm_add_epi32(_mm_add_epi32(_mm_unpacklo_epi16(d0, zero), _mm_unpacklo_epi16(d1, zero)),
+			                            _mm_unpacklo_epi16(d2, zero));
+			__m128i ghi = _mm_add_epi32(_mm_add_epi32(_mm_unpackhi_epi16(d0, zero), _mm_unpackhi_epi16(d1, zero)),
+			                            _mm_unpackhi_epi16(d2, zero));
+			if (four) {
+				__m128i a3 = _mm_loadu_si128((const __m128i *)(const void *)(ea + 3 * st));
+				__m128i b3 = _mm_loadu_si128((const __m128i *)(const void *)(eb + 3 * st));
+				__m128i d3 = absdiff_epu16(a3, b3);
+				glo = _mm_add_epi32(glo, _mm_unpacklo_epi16(d3, zero));
+				ghi = _mm_add_epi32(ghi, _mm_unpackhi_epi16(d3, zero));
+			}
+			gsum_lo = _mm_add_epi32(gsum_lo, glo);
+			gsum_hi = _mm_add_epi32(gsum_hi, ghi);
+			gmax_lo = max_epu32(gmax_lo, glo);
+			gmax_hi = max_epu32(gmax_hi, ghi);
+		}
+	}
+	_mm_storeu_si128((__m128i *)(void *)(job->gmax + p), gmax_lo);
+	_mm_storeu_si128((__m128i *)(void *)(job->gmax + p + 4), gmax_hi);
+	_mm_storeu_si128((__m128i *)(void *)(job->gsum + p), gsum_lo);
+	_mm_storeu_si128((__m128i *)(void *)(job->gsum + p + 4), gsum_hi);
+}
+
 void FA_SSE_SUFFIX(fa_gradients)(const fa_grad_job *job)
 {
-	const int n = job->n, k = job->k, st = job->stride;
-	const __m128i zero = _mm_setzero_si128();
+	const int n = job->n;
 	int p = 0;
-	for (; p + 8 <= n; p += 8) {
-		__m128i gmax_lo = zero, gmax_hi = zero, gsum_lo = zero, gsum_hi = zero;
-		int a, b;
-		for (a = 0; a < k; a++) {
-			for (b = a + 1; b < k; b++) {
-				const uint16_t *ea = job->e + (size_t)(a * 4) * st + p;
-				const uint16_t *eb = job->e + (size_t)(b * 4) * st + p;
-				__m128i a0 = _mm_loadu_si128((const __m128i *)(const void *)ea);
-				__m128i a1 = _mm_loadu_si128((const __m128i *)(const void *)(ea + st));
-				__m128i a2 = _mm_loadu_si128((const __m128i *)(const void *)(ea + 2 * st));
-				__m128i a3 = _mm_loadu_si128((const __m128i *)(const void *)(ea + 3 * st));
-				__m128i b0 = _mm_loadu_si128((const __m128i *)(const void *)eb);
-				__m128i b1 = _mm_loadu_si128((const __m128i *)(const void *)(eb + st));
-				__m128i b2 = _mm_loadu_si128((const __m128i *)(const void *)(eb + 2 * st));
-				__m128i b3 = _mm_loadu_si128((const __m128i *)(const void *)(eb + 3 * st));
-				__m128i d0 = absdiff_epu16(a0, b0), d1 = absdiff_epu16(a1, b1);
-				__m128i d2 = absdiff_epu16(a2, b2), d3 = absdiff_epu16(a3, b3);
-				__m128i glo = _mm_add_epi32(_mm_add_epi32(_mm_unpacklo_epi16(d0, zero), _mm_unpacklo_epi16(d1, zero)),
-				                            _mm_add_epi32(_mm_unpacklo_epi16(d2, zero), _mm_unpacklo_epi16(d3, zero)));
-				__m128i ghi = _mm_add_epi32(_mm_add_epi32(_mm_unpackhi_epi16(d0, zero), _mm_unpackhi_epi16(d1, zero)),
-				                            _mm_add_epi32(_mm_unpackhi_epi16(d2, zero), _mm_unpackhi_epi16(d3, zero)));
-				gsum_lo = _mm_add_epi32(gsum_lo, glo);
-				gsum_hi = _mm_add_epi32(gsum_hi, ghi);
-				gmax_lo = max_epu32(gmax_lo, glo);
-				gmax_hi = max_epu32(gmax_hi, ghi);
-			}
-		}
-		_mm_storeu_si128((__m128i *)(void *)(job->gmax + p), gmax_lo);
-		_mm_storeu_si128((__m128i *)(void *)(job->gmax + p + 4), gmax_hi);
-		_mm_storeu_si128((__m128i *)(void *)(job->gsum + p), gsum_lo);
-		_mm_storeu_si128((__m128i *)(void *)(job->gsum + p + 4), gsum_hi);
-	}
+	if (job->nch == 3)
+		for (; p + 8 <= n; p += 8)
+			gradients8(job, p, 0);
+	else
+		for (; p + 8 <= n; p += 8)
+			gradients8(job, p, 1);
 	if (p < n) {
 		fa_grad_job tail = *job;
 		tail.n = n - p;

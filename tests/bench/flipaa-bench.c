@@ -188,7 +188,7 @@ static void kernel_only(const kernel_set *ks, int k, int runs, double *grad_mps,
 		rsum[FA_CH * N + i] = (float)(k + (i % 3 == 0 ? 4 : 0));
 		pw[i] = i % 3 == 0 ? 0.5f : 1.0f;
 	}
-	gj.n = N; gj.k = k; gj.stride = N; gj.e = e; gj.gmax = gmax; gj.gsum = gsum;
+	gj.n = N; gj.k = k; gj.stride = N; gj.nch = 4; gj.e = e; gj.gmax = gmax; gj.gsum = gsum;
 	rj.n = N; rj.k = k; rj.rec = 3; rj.c = c; rj.idx = idx; rj.rsum = rsum; rj.count = rsum + FA_CH * N; rj.pw = pw;
 	rj.out = out;
 	if (runs > 32)

@@ -409,19 +409,19 @@ static int flat(const flipaa_trace_args *a)
 	return 0;
 }
 
-/* an edge at x = 2 in one channel only (user: its index), the others equal
- * on both sides */
+/* an edge at x = 2 in one channel only (user: its index, 3 the transmit),
+ * the others equal on both sides */
 static int one_channel_edge(const flipaa_trace_args *a)
 {
 	const int ch = *(const int *)a->user;
 	int l;
 	for (l = 0; l < 4; l++) {
-		float c[3] = { 0.25f, 0.5f, 0.75f };
+		float c[4] = { 0.25f, 0.5f, 0.75f, 0.0f };
 		if (!a->valid[l])
 			continue;
 		c[ch] = a->x[l] < 2.0 ? 0.125f : 0.875f;
-		a->r[l] = c[0]; a->g[l] = c[1]; a->b[l] = c[2];
-		a->f[l] = a->t[l] = 0.0f;
+		a->r[l] = c[0]; a->g[l] = c[1]; a->b[l] = c[2]; a->t[l] = c[3];
+		a->f[l] = 0.0f;
 	}
 	return 0;
 }
@@ -468,20 +468,24 @@ static void thresholds(void)
 	CHECK(st.pixels_refined == 0 && t == 0.0);
 	CHECK(img[0] == 0.25f && img[1] == 0.5f && img[2] == 0.75f);
 	/* an edge in one channel alone is seen in frame mode, whose rows
-	 * keep the encoding of a repeated colour (detect.c, encode_slot):
-	 * the same pixels refine as for an edge in all three */
+	 * keep the encoding of a repeated colour (detect.c, encode_slot) and
+	 * compare transmits only where some transmit is not 0: the same
+	 * pixels refine as for an edge in all three colour channels */
 	{
 		flipaa_stats ref;
+		const int use_transmit0 = cfg.use_transmit;
 		int ch;
+		cfg.use_transmit = 1;
 		memset(&ref, 0, sizeof ref);
 		CHECK_STATUS(tu_render(&cfg, 8, 4, NULL, 3, 3, two_tone, NULL, img, NULL, &ref, &t), FLIPAA_OK);
 		CHECK(ref.pixels_refined > 0);
-		for (ch = 0; ch < 3; ch++) {
+		for (ch = 0; ch < 4; ch++) {
 			memset(&st, 0, sizeof st);
 			CHECK_STATUS(tu_render(&cfg, 8, 4, NULL, 3, 3, one_channel_edge, &ch, img, NULL, &st, &t),
 			             FLIPAA_OK);
 			CHECK(t > 0.0 && st.pixels_refined == ref.pixels_refined);
 		}
+		cfg.use_transmit = use_transmit0;
 	}
 	/* a threshold inside a bucket: frame mode decides that bucket's
 	 * pixels by their exact gradient (floor = cap sets the threshold) */

@@ -71,16 +71,16 @@ static void kernel_level(const fa_kernels *ref, const fa_kernels *k)
 				float c[4 * FA_CH * 40 + 1], rs[FA_CH * 40], cnt[40], pw[40], o1[40 * 5], o2[40 * 5];
 				size_t idx[4 * 40];
 				fa_resolve_job rj;
-				int q, rec, indexed;
+				int q, rec, indexed, nch;
 				for (q = 0; q < 16 * 40; q++)
 					e[q] = paint_u16();
-				{
-					fa_grad_job gj = { n, kk, 40, e, g1, s1 };
-					fa_grad_job gk = { n, kk, 40, e, g2, s2 };
+				for (nch = 3; nch <= 4; nch++) {
+					fa_grad_job gj = { n, kk, 40, nch, e, g1, s1 };
+					fa_grad_job gk = { n, kk, 40, nch, e, g2, s2 };
 					ref->gradients(&gj);
 					k->gradients(&gk);
 					if (memcmp(g1, g2, (size_t)n * 4) || memcmp(s1, s2, (size_t)n * 4)) {
-						fprintf(stderr, "isa %d gradients differ: n %d k %d\n", (int)k->isa, n, kk);
+						fprintf(stderr, "isa %d gradients differ: n %d k %d nch %d\n", (int)k->isa, n, kk, nch);
 						tu_failures++;
 					}
 				}
