@@ -306,11 +306,12 @@ static flipaa_status render_row(const flipaa_frame *fr, const fa_store *st, cons
 	k = gather_row(fr, st, tile->x0, j, tw, sc, &job);
 	halo_row_init(fr, st, j, &hr);
 	memset(sc->refined_sum, 0, (size_t)FA_CH * tw * sizeof *sc->refined_sum);
-	for (p = 0; p < tw; p++) {
+	/* two loops, so the first is a vector one */
+	for (p = 0; p < tw; p++)
 		sc->prim_weight[p] = 1.0f;
-		if (want_counts)
+	if (want_counts)
+		for (p = 0; p < tw; p++)
 			counts[p] = (uint8_t)sc->count[p];
-	}
 	/* skip_flat's columns: a left and a right neighbour in the decisions
 	 * (the window's, or the tile's decision rectangle) */
 	scan_from = fa_imax(0, 1 - cx);
