@@ -187,7 +187,20 @@ static void decide_blocks(const flipaa_rect *decide, uint8_t *decision)
 		uint8_t *r1 = !(by & 1) && by + 1 < decide->y1 ? r0 + dw : r0;
 		int x = 0;
 		while (x < dw) {
-			const int x2 = ((decide->x0 + x) & 1) || x + 1 == dw ? x : x + 1;
+			int x2;
+			/* four whole blocks none of whose pixels refine itself:
+			 * nothing to mark (most of a frame) */
+			if (!((decide->x0 + x) & 1) && x + 8 <= dw) {
+				const uint64_t self = 0x0101010101010101u * FA_DECIDE_SELF;
+				uint64_t a, b;
+				memcpy(&a, r0 + x, 8);
+				memcpy(&b, r1 + x, 8);
+				if (!((a | b) & self)) {
+					x += 8;
+					continue;
+				}
+			}
+			x2 = ((decide->x0 + x) & 1) || x + 1 == dw ? x : x + 1;
 			if ((r0[x] | r0[x2] | r1[x] | r1[x2]) & FA_DECIDE_SELF) {
 				r0[x] |= FA_DECIDE_BLOCK;
 				r0[x2] |= FA_DECIDE_BLOCK;
