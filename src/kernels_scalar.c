@@ -23,9 +23,11 @@ void fa_gradients_scalar(const fa_grad_job *job)
 	for (p = 0; p < n; p++) {
 		uint16_t e[4][4];
 		uint32_t gmax = 0, gsum = 0;
-		for (a = 0; a < k; a++)
-			for (ch = 0; ch < 4; ch++)
-				e[a][ch] = ch < job->nch ? job->e[(size_t)(a * 4 + ch) * st + p] : 0;
+		for (a = 0; a < k; a++) {
+			for (ch = 0; ch < 3; ch++)
+				e[a][ch] = job->e[(size_t)(a * 4 + ch) * st + p];
+			e[a][3] = job->nch == 4 ? job->e[(size_t)(a * 4 + 3) * st + p] : 0;
+		}
 		for (a = 0; a < k; a++) {
 			for (b = a + 1; b < k; b++) {
 				uint32_t g = fa_gradient(e[a], e[b]);
