@@ -224,50 +224,45 @@ void fa_decide_frame(flipaa_frame *fr)
 	/* the threshold's bucket: at most 4 * FA_ENC_ONE, so a larger
 	 * threshold refines no finite pixel (no bucket is above it) */
 	const unsigned tb = fa_grad_bucket(exact_at_tb ? (uint32_t)refine_above : 4u * FA_ENC_ONE);
-	int signals = fa_signals_on(&fr->cfg), texture = (fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT) != 0;
-	if (!signals) {
-		/* without signals a pixel's decision is a function of its bucket
-		 * alone, but at the threshold's own bucket (exact_at_tb): a table
-		 * of the 256 buckets, 8 instructions a pixel instead of 22
-		 * (stages-ir, flat) */
-		uint8_t by_bucket[256];
-		const unsigned exact_b = exact_at_tb ? tb : 256u;
-		unsigned b;
-		for (b = 0; b < 256; b++)
-			by_bucket[b] = (uint8_t)(((b == FA_BUCKET_BAD || b > tb) ? FA_DECIDE_SELF : 0) |
-			                         (!texture && b == 0 ? FA_DECIDE_FLAT : 0));
-		for (j = win->y0; j < win->y1; j++) {
-			uint8_t *d = decision + (size_t)(j - win->y0) * ww;
-			for (p = 0; p < ww; p++) {
-				b = d[p];
-				if (b == exact_b)
-					d[p] = (uint8_t)((pixel_gmax(fr, win->x0 + p, j) > refine_above ? FA_DECIDE_SELF : 0) |
-					                 by_bucket[b]);
-				else
-					d[p] = by_bucket[b];
-			}
+	const int signals = fa_signals_on(&fr->cfg), texture = (fr->cfg.flags & FLIPAA_FLAG_TEXTURE_GRADIENT) != 0;
+	/* a pixel's colour decision is a function of its bucket alone, but at
+	 * the threshold's own bucket (exact_at_tb), whose gradient is computed
+	 * again: a table of the 256 buckets, 8 instructions a pixel instead of
+	 * 22 (stages-ir, flat).  Bucket 0 is a largest gradient of 0 exactly
+	 * (FA_DECIDE_FLAT). */
+	uint8_t by_bucket[256];
+	const unsigned exact_b = exact_at_tb ? tb : 256u;
+	unsigned b;
+	for (b = 0; b < 256; b++)
+		by_bucket[b] = (uint8_t)(((b == FA_BUCKET_BAD || b > tb) ? FA_DECIDE_SELF : 0) |
+		                         (!texture && b == 0 ? FA_DECIDE_FLAT : 0));
+	/* without signals in loops of their own: with their test in the same
+	 * loop the pixel cost 3 instructions more (stages-ir, flat) */
+	for (j = win->y0; !signals && j < win->y1; j++) {
+		uint8_t *d = decision + (size_t)(j - win->y0) * ww;
+		for (p = 0; p < ww; p++) {
+			b = d[p];
+			if (b == exact_b)
+				d[p] = (uint8_t)((pixel_gmax(fr, win->x0 + p, j) > refine_above ? FA_DECIDE_SELF : 0) |
+				                 by_bucket[b]);
+			else
+				d[p] = by_bucket[b];
 		}
 	}
 	for (j = win->y0; signals && j < win->y1; j++) {
 		uint8_t *d = decision + (size_t)(j - win->y0) * ww;
 		for (p = 0; p < ww; p++) {
-			const unsigned b = d[p];
-			/* bucket 0 is a largest gradient of 0 exactly */
-			const uint8_t flat = !texture && b == 0 ? FA_DECIDE_FLAT : 0;
-			uint8_t v;
-			if (b == tb && exact_at_tb)
-				v = pixel_gmax(fr, win->x0 + p, j) > refine_above ? FA_DECIDE_SELF : 0;
-			else
-				v = (b == FA_BUCKET_BAD || b > tb) ? FA_DECIDE_SELF : 0;
-			if (signals) {
-				/* as fa_decide: the object signal, and whether the
-				 * colour gradient alone would have refined (counted) */
-				uint8_t sig = fa_pixel_signals(fr, &fr->store, win->x0 + p, j, NULL, NULL);
-				if (texture && !v && colour_gmax(fr, win->x0 + p, j) > refine_above)
-					sig |= FA_SIG_COLOUR;
-				v = fa_signals_decide(v, sig);
-			}
-			d[p] = v | flat;
+			uint8_t v, sig;
+			b = d[p];
+			v = by_bucket[b];
+			if (b == exact_b && pixel_gmax(fr, win->x0 + p, j) > refine_above)
+				v |= FA_DECIDE_SELF;
+			/* as fa_decide: the object signal, and whether the colour
+			 * gradient alone would have refined (counted) */
+			sig = fa_pixel_signals(fr, &fr->store, win->x0 + p, j, NULL, NULL);
+			if (texture && !(v & FA_DECIDE_SELF) && colour_gmax(fr, win->x0 + p, j) > refine_above)
+				sig |= FA_SIG_COLOUR;
+			d[p] = (uint8_t)(fa_signals_decide((uint8_t)(v & FA_DECIDE_SELF), sig) | (v & FA_DECIDE_FLAT));
 		}
 	}
 	if (fr->cfg.flags & FLIPAA_FLAG_BLOCK2X2) {

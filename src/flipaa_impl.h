@@ -607,17 +607,31 @@ static inline int fa_packet_plain_scalar(const fa_packet *p)
 	}
 	return ok;
 }
-/* The same for the four lanes at once where SSE2 is there (every x86-64):
+#if defined(__SSE2__)
+/* The four lanes of a traced packet in registers where SSE2 is there
+ * (every x86-64): r, g, b, the transmits (fa_packet_t) in t; returns
+ * fa_nonfinite's sum of x - x per lane, NaN in a lane with a non-finite
+ * r, g, b or t and +0 else (the scalar forms' operations in their order). */
+static inline __m128 fa_packet_lanes(const fa_packet *p, __m128 *r, __m128 *g, __m128 *b, __m128 *t)
+{
+	const __m128 f = _mm_loadu_ps(p->f);
+	*r = _mm_loadu_ps(p->r);
+	*g = _mm_loadu_ps(p->g);
+	*b = _mm_loadu_ps(p->b);
+	*t = _mm_add_ps(_mm_loadu_ps(p->t), _mm_sub_ps(f, f));
+	return _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_sub_ps(*r, *r), _mm_sub_ps(*g, *g)), _mm_sub_ps(*b, *b)),
+	                  _mm_sub_ps(*t, *t));
+}
+#endif
+/* fa_packet_plain_scalar for the four lanes at once (fa_packet_lanes):
  * the presample 15 instructions a pixel cheaper than with the scalar form
- * (stages-ir, flat: 110.7 -> 95.5).
- * test_isa holds it to the scalar form. */
+ * (stages-ir, flat: 110.7 -> 95.5).  test_isa holds it to the scalar
+ * form. */
 static inline int fa_packet_plain(const fa_packet *p)
 {
 #if defined(__SSE2__)
-	const __m128 f = _mm_loadu_ps(p->f), t = _mm_add_ps(_mm_loadu_ps(p->t), _mm_sub_ps(f, f));
-	const __m128 r = _mm_loadu_ps(p->r), g = _mm_loadu_ps(p->g), b = _mm_loadu_ps(p->b);
-	const __m128 z = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_sub_ps(r, r), _mm_sub_ps(g, g)), _mm_sub_ps(b, b)),
-	                            _mm_sub_ps(t, t));
+	__m128 r, g, b, t;
+	const __m128 z = fa_packet_lanes(p, &r, &g, &b, &t);
 	const __m128 zero_t = _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_castps_si128(t), _mm_setzero_si128()));
 	return _mm_movemask_ps(_mm_and_ps(_mm_cmpord_ps(z, z), zero_t)) == 0xf;
 #else
@@ -910,11 +924,8 @@ static inline void fa_fill_packet(const flipaa_frame *fr, const fa_packet *p, in
 	int l;
 #if defined(__SSE2__)
 	{
-		__m128 r = _mm_loadu_ps(p->r), g = _mm_loadu_ps(p->g), b = _mm_loadu_ps(p->b);
-		const __m128 f = _mm_loadu_ps(p->f);
-		__m128 t = _mm_add_ps(_mm_loadu_ps(p->t), _mm_sub_ps(f, f));
-		const __m128 z = _mm_add_ps(_mm_add_ps(_mm_add_ps(_mm_sub_ps(r, r), _mm_sub_ps(g, g)), _mm_sub_ps(b, b)),
-		                            _mm_sub_ps(t, t));
+		__m128 r, g, b, t;
+		const __m128 z = fa_packet_lanes(p, &r, &g, &b, &t);
 		bad = (unsigned)_mm_movemask_ps(_mm_cmpunord_ps(z, z));
 		/* lanes into records: r, g, b, t of lane l in row l */
 		_MM_TRANSPOSE4_PS(r, g, b, t);

@@ -259,12 +259,12 @@ int fa_edge_resolve(const fa_edge_set *es, float out[FA_CH])
 	double m[3][3], r[3], det, nu, nv, lo_a = 0, hi_b = 0, cov;
 	double ca[FA_CH] = { 0, 0, 0, 0 }, cb[FA_CH] = { 0, 0, 0, 0 };
 	int have_a = 0, have_b = 0, inner[2] = { 0, 0 };
-	unsigned t;
+	unsigned transmits;   /* the OR of the samples' e[3] (fit_candidates) */
 	if (n < FA_EDGE_MIN_SAMPLES)
 		return 0;
-	if (!fit_candidates(es, &t))
+	if (!fit_candidates(es, &transmits))
 		return 0;
-	if (farthest_pair(es->s, n, t, &a, &b) == 0)
+	if (farthest_pair(es->s, n, transmits, &a, &b) == 0)
 		return 0;
 	/* 1. two levels: t = (e_p - e_b) . v, as e_p . v - e_b . v (exact in 64
 	 * bits: four products below 2^32 each) */
